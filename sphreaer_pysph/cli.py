@@ -177,6 +177,7 @@ def cmd_run(name, args):
     this process (no subprocess, so it works under mpirun)."""
     name = resolve(name)
     module = '%s.%s' % (PACKAGE, name)
+    _check_output_dir(args)
     saved = sys.argv
     # run_module(alter_sys=True) then sets sys.argv[0] to the module's file
     # (so PySPH names the output after the example) and makes it __main__.
@@ -190,6 +191,26 @@ def cmd_run(name, args):
     finally:
         sys.argv = saved
     return 0
+
+
+def _check_output_dir(args):
+    """Refuse, before anything is imported or compiled, an output folder
+    (PySPH's ``-d``/``--directory``) that cannot be made or written."""
+    parser = argparse.ArgumentParser(add_help=False)
+    parser.add_argument('-d', '--directory', dest='output_dir')
+    known, _ = parser.parse_known_args(list(args))
+    d = known.output_dir
+    if d is None:
+        return
+    try:
+        os.makedirs(d, exist_ok=True)
+        probe = os.path.join(d, '.sphreaer-write-test')
+        with open(probe, 'w'):
+            pass
+        os.remove(probe)
+    except OSError as exc:
+        raise CLIError('cannot write the output folder %r: %s' % (
+            d, exc.strerror or exc))
 
 
 def _read_info(path):

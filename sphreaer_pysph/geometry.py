@@ -622,7 +622,9 @@ class ChansonChute(SpillwayGeometry):
         self.weir_brink = self.chute_start
         self.corner_centre = (r, zc - r)
         self.x_end = self.weir_length + self.n_steps*l + self.downstream_length
-        self.water_x_end = 0.0          # the pool fills the reservoir only
+        # the pool fills the reservoir and the space over the rounded
+        # corner up to the flat crest: no air below the pool level
+        self.water_x_end = self.corner_radius
         if self.weir_height <= r:
             raise ValueError('weir_height must exceed corner_radius')
 
@@ -741,7 +743,9 @@ class ChengSpillway(SpillwayGeometry):
         self.face_x = float(quad[0, 0])
         self.face_top = float(quad[0, 1])
         self.x_start = self.face_x - self.reservoir_length
-        self.water_x_end = self.face_x  # the pool fills the reservoir only
+        # the pool fills the reservoir and the space over the upstream
+        # quadrant up to the crest: no air below the pool level
+        self.water_x_end = 0.0
         if self.reservoir_floor >= self.face_top:
             raise ValueError('tank too shallow for the upstream quadrant')
 
@@ -833,3 +837,54 @@ def load_cheng_points(path=None):
                            float(p['normal_offset']), p['reason'])
            for p in data['points']]
     return sorted(pts, key=lambda p: p.number)
+
+
+# ---------------------------------------------------------------------------
+# The lid of the air duct
+# ---------------------------------------------------------------------------
+class Lid:
+    """A wall with the fluid *below* it: a :class:`SolidProfile` mirrored in
+    y, so that the same wall-layer construction and distance queries serve
+    (vertices with x non-decreasing, as for the solid)."""
+
+    def __init__(self, vertices):
+        V = np.asarray(vertices, dtype=float)
+        self.vertices = V
+        self._mirror = SolidProfile(np.column_stack([V[:, 0], -V[:, 1]]))
+
+    def elevation(self, x):
+        """Elevation (m) of the lid's lower face at x."""
+        return -self._mirror.surface(x)
+
+    def signed_distance(self, x, y):
+        """Distance to the lid, > 0 below it (in the fluid)."""
+        return self._mirror.signed_distance(x, -np.asarray(y, dtype=float))
+
+    def wall_points(self, dp, layers=3):
+        """(x, y, layer) of ``layers`` rows of wall particles above the lid,
+        as :meth:`SolidProfile.wall_points`."""
+        x, y, k = self._mirror.wall_points(dp, layers)
+        return x, -y, k
+
+
+def duct_lid(geometry, band, x_from, top=None, floor_band=None):
+    """The lid over a spillway that closes the air into a duct: horizontal
+    at ``top`` (default the geometry's ``y_top``) over the reservoir and the
+    crest, then parallel to the pseudo-bottom at the normal distance
+    ``band`` (m) above it, then horizontal at ``floor_band`` (default
+    ``band``) above the downstream floor, to the geometry's ``x_end``; it
+    starts at ``x_from`` (upstream of the inflow buffers). Where the solid
+    lies below the pseudo-bottom (the WES curve upstream of T, the steps'
+    inner corners) the duct is deeper than ``band``. Returns a :class:`Lid`."""
+    top = geometry.y_top if top is None else float(top)
+    floor_band = band if floor_band is None else float(floor_band)
+    x0, y0 = geometry.chute_start
+    slope = geometry.chute_slope
+    offset = band/math.cos(math.atan(slope))
+    x1 = x0 + (y0 + offset - top)/slope
+    x2 = x0 + (y0 + offset - floor_band)/slope
+    if not x_from < x1 < x2 < geometry.x_end:
+        raise ValueError('the duct lid does not fit: band %g m, top %g m'
+                         % (band, top))
+    return Lid([(x_from, top), (x1, top), (x2, floor_band),
+                (geometry.x_end, floor_band)])

@@ -3,29 +3,39 @@
 PySPH's inlet managers target EDAC, fail under MPI (``max()`` of an empty
 array on a rank without inlet particles) and do not run on OpenCL
 (shared/notes/pysph_api.md, section 5). This is the simple design that the
-spillway scenes need, written so that every operation is local to a rank:
+spillway scenes need, written so that every operation is local to a rank.
+Both boundaries are *buffers*: arrays of particles of a phase that move at a
+prescribed velocity with a frozen density (:class:`BufferStep`; the scheme's
+``water_buffers`` and ``air_buffers``). They are sources of every equation of
+their phase, so the fluid beside an open boundary has full kernel support
+and feels the pressure of the fluid beyond it; without them the background
+pressure p_b would push the particles at the open section out, and the
+rarefaction would travel upstream at the speed of sound.
 
-* the **inflow** is a buffer array of water particles (a scheme ``inlet``)
-  moving at the inflow velocity with :class:`InletStep`; they are sources of
-  every water equation, so the water beside them has full support. A buffer
-  particle that crosses the inflow section ``x_in`` is copied into the water
-  array and the buffer particle is moved back by the buffer length, so the
-  buffer never empties and feeds exactly ``rho u h`` per unit width;
-* the **outflow** removes the particles of the listed arrays (water and air)
-  that pass ``x_out``.
+* **inflow**: a buffer particle that crosses the inflow section ``x_in`` is
+  copied into its phase and moved back by the buffer length, so the buffer
+  never empties and feeds exactly ``rho u h`` per unit width;
+* **outflow**: a fluid particle that crosses ``x_out`` moves into its
+  phase's outlet buffer, where it keeps the horizontal velocity it had
+  (the outflow is over a horizontal floor); outlet
+  particles beyond ``x_out + outlet_length`` are removed. (With no outlet
+  buffer for a phase its particles are removed at ``x_out``, which is right
+  only without a background pressure.)
 
 Both act after each step (:class:`FlowBoundaries`, a PySPH ``Tool``), on the
 particles each rank owns; PySPH's parallel manager then redistributes. The
-tool keeps the mass and DO that came in and went out, for the budgets.
+tool keeps the mass (and the DO content) of each phase that came in and went
+out, for the budgets.
 """
 import numpy as np
 from pysph.solver.tools import Tool
 from pysph.sph.integrator_step import IntegratorStep
 
 
-class InletStep(IntegratorStep):
-    """Inflow buffer: particles move at their own, fixed velocity (their
-    ``verlet_step`` stays 0)."""
+class BufferStep(IntegratorStep):
+    """Buffer particles of an open boundary: they move at their own, fixed
+    velocity; density and pressure stay frozen (their ``verlet_step``
+    stays 0, so a particle fed into the fluid starts with an Euler step)."""
 
     def stage1(self, d_idx, d_x, d_y, d_z, d_u, d_v, d_w, dt):
         d_x[d_idx] += dt*d_u[d_idx]
@@ -36,51 +46,73 @@ class InletStep(IntegratorStep):
         pass
 
 
+#: The name used before outlet buffers existed.
+InletStep = BufferStep
+
+
 class FlowBoundaries(Tool):
-    def __init__(self, particles, inlet, water, x_in, buffer_length,
-                 x_out=None, outflow_arrays=()):
+    def __init__(self, particles, inflow, x_in, buffer_length, x_out=None,
+                 outflow=None, outlet_length=None, water='water'):
         """
         Parameters
         ----------
         particles : list of ParticleArray
-        inlet, water : str
-            names of the inflow buffer and of the water array
+        inflow : dict
+            inflow buffer name -> the phase it feeds, e.g.
+            ``{'inlet': 'water', 'air_inlet': 'air'}``
         x_in : float
-            the inflow section: buffer particles beyond it become water
+            the inflow section: buffer particles beyond it join their phase
         buffer_length : float
-            length of the buffer along x (a multiple of dp)
+            length of the inflow buffers along x (a multiple of dp)
         x_out : float or None
             the outflow section
-        outflow_arrays : sequence of str
-            arrays whose particles are removed past ``x_out``
+        outflow : dict or None
+            phase name -> its outlet buffer name, or None to remove the
+            phase's particles at ``x_out``
+        outlet_length : float or None
+            length of the outlet buffers (>= the kernel support, 2h)
+        water : str
+            the water array (its DO is accounted for, its discharge measured)
         """
         arrays = dict((pa.name, pa) for pa in particles)
-        self.inlet = arrays[inlet]
-        self.water = arrays[water]
+        self.arrays = arrays
+        self.inflow = [(arrays[b], arrays[f]) for b, f in inflow.items()]
         self.x_in = x_in
         self.buffer_length = buffer_length
         self.x_out = x_out
-        self.outflow = [arrays[n] for n in outflow_arrays]
-        self.mass_in = 0.0
-        self.mass_out = dict((n, 0.0) for n in outflow_arrays)
+        outflow = dict(outflow or {})
+        self.outflow = [(arrays[f], arrays[b] if b else None)
+                        for f, b in outflow.items()]
+        if x_out is not None and any(b is not None for _, b in self.outflow):
+            if outlet_length is None or not outlet_length > 0:
+                raise ValueError('outlet buffers need an outlet_length > 0')
+        self.outlet_length = outlet_length
+        self.water = water
+        phases = set(inflow.values()) | set(outflow)
+        self.mass_in = dict((n, 0.0) for n in phases)
+        self.mass_out = dict((n, 0.0) for n in phases)
+        #: mass of the fed phases that left upstream through the inflow
+        #: buffers (a pressure-driven backflow, of the air)
+        self.mass_back = dict((n, 0.0) for n in phases)
         self.do_in = 0.0
         self.do_out = 0.0
         self.count_in = 0
-        #: (t, mass in, mass out of all outflow arrays) after each step.
+        #: (t, water mass in, water mass out) after each step.
         self.history = []
 
     def post_step(self, solver):
         self._feed()
         if self.x_out is not None:
             self._drain()
-        self.history.append((solver.t + solver.dt, self.mass_in,
-                             sum(self.mass_out.values())))
+        self.history.append((solver.t + solver.dt,
+                             self.mass_in.get(self.water, 0.0),
+                             self.mass_out.get(self.water, 0.0)))
 
     def discharge(self, t_start, t_end=None, rho=1000.0):
-        """Mean inflow and outflow discharges (m^2/s) between two times: the
-        slopes of least-squares lines through the recorded mass crossings
-        (particles cross one at a time, so a difference of two samples
-        would be off by up to a column of particles)."""
+        """Mean water inflow and outflow discharges (m^2/s) between two
+        times: the slopes of least-squares lines through the recorded mass
+        crossings (particles cross one at a time, so a difference of two
+        samples would be off by up to a column of particles)."""
         h = np.array(self.history)
         if t_end is None:
             t_end = h[-1, 0]
@@ -89,35 +121,67 @@ class FlowBoundaries(Tool):
         return (np.polyfit(t, h[window, 1], 1)[0]/rho,
                 np.polyfit(t, h[window, 2], 1)[0]/rho)
 
-    def _feed(self):
-        inlet = self.inlet
-        n = inlet.get_number_of_particles(real=True)
-        if n == 0:
-            return
-        x = inlet.x[:n]
-        idx = np.where(x >= self.x_in)[0]
-        if len(idx) == 0:
-            return
-        self.mass_in += float(np.sum(inlet.m[idx]))
-        if 'C' in inlet.properties:
-            self.do_in += float(np.sum(inlet.m[idx]*inlet.C[idx] /
-                                       inlet.rho[idx]))
-        self.count_in += len(idx)
-        # The copies carry the buffer's verlet_step, which InletStep never
-        # advances from 0: their first step in the water is an Euler step.
-        inlet.extract_particles(idx, dest_array=self.water)
-        inlet.x[idx] -= self.buffer_length
+    def budget(self):
+        """Mass (kg per m of width) and DO content (mg per m of width, with
+        C in mg/L = g/m^3: sum m C/rho) that crossed the open boundaries."""
+        return dict(mass_in=dict(self.mass_in), mass_out=dict(self.mass_out),
+                    mass_back=dict(self.mass_back),
+                    do_in=self.do_in*1e3, do_out=self.do_out*1e3,
+                    count_in=self.count_in)
 
-    def _drain(self):
-        for pa in self.outflow:
-            n = pa.get_number_of_particles(real=True)
+    def _do_content(self, pa, idx):
+        if pa.name != self.water or 'C' not in pa.properties:
+            return 0.0
+        return float(np.sum(pa.m[idx]*pa.C[idx]/pa.rho[idx]))
+
+    def _feed(self):
+        x_back = self.x_in - self.buffer_length
+        for buf, phase in self.inflow:
+            # fluid that went back upstream through the buffer leaves
+            n = phase.get_number_of_particles(real=True)
+            if n > 0:
+                back = np.where(phase.x[:n] < x_back)[0]
+                if len(back):
+                    self.mass_back[phase.name] += float(np.sum(
+                        phase.m[back]))
+                    self.do_out += self._do_content(phase, back)
+                    phase.remove_particles(back)
+            n = buf.get_number_of_particles(real=True)
             if n == 0:
                 continue
-            idx = np.where(pa.x[:n] > self.x_out)[0]
+            idx = np.where(buf.x[:n] >= self.x_in)[0]
             if len(idx) == 0:
                 continue
-            self.mass_out[pa.name] += float(np.sum(pa.m[idx]))
-            if pa is self.water and 'C' in pa.properties:
-                self.do_out += float(np.sum(pa.m[idx]*pa.C[idx] /
-                                            pa.rho[idx]))
-            pa.remove_particles(idx)
+            self.mass_in[phase.name] += float(np.sum(buf.m[idx]))
+            if phase.name == self.water and 'C' in buf.properties:
+                self.do_in += float(np.sum(buf.m[idx]*buf.C[idx] /
+                                           buf.rho[idx]))
+                self.count_in += len(idx)
+            # The copies carry the buffer's verlet_step, which BufferStep
+            # never advances from 0: their first step is an Euler step.
+            buf.extract_particles(idx, dest_array=phase)
+            buf.x[idx] -= self.buffer_length
+
+    def _drain(self):
+        for pa, outlet in self.outflow:
+            n = pa.get_number_of_particles(real=True)
+            if n > 0:
+                idx = np.where(pa.x[:n] > self.x_out)[0]
+                if len(idx):
+                    self.mass_out[pa.name] += float(np.sum(pa.m[idx]))
+                    self.do_out += self._do_content(pa, idx)
+                    if outlet is not None:
+                        n0 = outlet.get_number_of_particles()
+                        pa.extract_particles(idx, dest_array=outlet)
+                        # on along the floor, not into it
+                        outlet.v[n0:n0 + len(idx)] = 0.0
+                    pa.remove_particles(idx)
+            if outlet is None:
+                continue
+            n = outlet.get_number_of_particles(real=True)
+            if n == 0:
+                continue
+            gone = np.where(outlet.x[:n] > self.x_out +
+                            self.outlet_length)[0]
+            if len(gone):
+                outlet.remove_particles(gone)

@@ -17,8 +17,10 @@ def make_phase(name, x, y, rho, dp, hdx, rho0=None, **props):
     rho0 = np.max(rho) if rho0 is None else rho0
     x = np.asarray(x, dtype=float)
     rho = np.broadcast_to(np.asarray(rho, dtype=float), x.shape).copy()
+    # arrays, not scalars: an empty phase (an outlet buffer) has no particle
     return get_particle_array(name=name, x=x, y=np.asarray(y, dtype=float),
-                              m=rho0*dp*dp, h=hdx*dp, rho=rho, **props)
+                              m=np.full(x.shape, rho0*dp*dp),
+                              h=np.full(x.shape, hdx*dp), rho=rho, **props)
 
 
 def tait_density(scheme, pressure, rho0, B, gamma):

@@ -5,7 +5,7 @@ from pysph.sph.scheme import Scheme, add_bool_argument
 from .boundaries import WallStep, WallTaitEOS
 from .errors import InputError
 from .eos import TaitEOSBackground
-from .inflow import InletStep
+from .inflow import BufferStep
 from .integrator import FluidDOStep, FluidStep, FrozenDOStep, VerletIntegrator
 from .momentum import (BodyForce, Cohesion, ContinuityEquation,
                        MonaghanArtificialViscosity, PressureGradientSinglePhase,
@@ -14,6 +14,7 @@ from .oxygen import (DOAdvection, DODiffusion, FluidNeighbourCount,
                      InterfacialSource)
 from .timestep import TimeStepCriteria
 
+WATER_CONTINUITY = ('all', 'water-walls')
 PRESSURE_FORMS = {'two-phase': PressureGradientTwoPhase,
                   'single-phase': PressureGradientSinglePhase}
 
@@ -50,11 +51,13 @@ class ReaerationScheme(Scheme):
     it has no neighbour loop.
     """
 
-    def __init__(self, water, air, solids, dim, dp, inlets=(), hdx=1.225,
+    def __init__(self, water, air, solids, dim, dp, water_buffers=(),
+                 air_buffers=(), hdx=1.225,
                  rho0_water=1000.0, rho0_air=1.09, c0_water=35.0,
                  c0_air=None, gamma_water=7.0, gamma_air=1.4, p_b=None,
                  alpha_c=None, alpha=0.1, beta=0.0, xsph_eps=0.3,
                  gx=0.0, gy=-9.8, gz=0.0, pressure_form='two-phase',
+                 water_continuity='all',
                  air_phase=True, oxygen=True, hydrodynamics=True,
                  D_mol=2.0e-9, Cs=10.48, theta=0.2, sigma_t=1.0,
                  nu_water=1.0e-6, turbulent_diffusion=True, cfl=0.2):
@@ -65,10 +68,12 @@ class ReaerationScheme(Scheme):
             names of the water and air particle arrays (``air=None``: none)
         solids : list of str
             names of the wall particle arrays
-        inlets : list of str
-            names of inflow buffers: water particles moving at a prescribed
-            velocity (``inflow.InletStep``), sources of the equations like
-            the water, moved into it by ``inflow.FlowBoundaries``
+        water_buffers, air_buffers : list of str
+            names of the open-boundary buffers of each phase (inflow and
+            outflow, ``inflow.FlowBoundaries``): particles moving at a
+            prescribed velocity (``inflow.BufferStep``) with a frozen
+            density, sources of the equations like the phase they belong to,
+            so that the fluid beside an open boundary has full support
         dim : int
             dimension (the paper's model is 2-D)
         dp : float
@@ -84,7 +89,8 @@ class ReaerationScheme(Scheme):
         gamma_water, gamma_air : float
             exponents of eq. (10)
         p_b : float or None
-            background pressure (Pa); None: 0.02 B with air, 0 without
+            background pressure (Pa); None: 0.02 B_air with air (0.02 B
+            for the paper's B_air = B_water), 0 without
         alpha_c : float or None
             cohesion coefficient of eq. (10)/(12); None: alpha_c rho0_air^2
             = p_b / 2
@@ -96,6 +102,15 @@ class ReaerationScheme(Scheme):
             gravity (m/s^2)
         pressure_form : str
             'two-phase' (Colagrossi & Landrini) or 'single-phase' (as printed)
+        water_continuity : str
+            sources of the water's continuity equation (4): 'all' (every
+            neighbour, as printed and in Colagrossi & Landrini) or
+            'water-walls' (the water's own phase and the walls). With
+            'all' the water's density follows the air's velocity, which
+            couples the phases at the speed c_w sqrt(rho_w/rho_a) (= 13.5
+            c_w, the paper's c_air): a softer air is then unstable at its
+            own CFL step (docs/theory.md). 'water-walls' removes that
+            coupling so that the air's sound speed can be lowered.
         air_phase, oxygen, hydrodynamics : bool
             physics switches
         D_mol : float
@@ -113,7 +128,8 @@ class ReaerationScheme(Scheme):
         """
         self.water = water
         self.air = air
-        self.inlets = list(inlets)
+        self.water_buffers = list(water_buffers)
+        self.air_buffers = list(air_buffers)
         self.dp = dp
         self.hdx = hdx
         self.rho0_water = rho0_water
@@ -131,6 +147,7 @@ class ReaerationScheme(Scheme):
         self.gy = gy
         self.gz = gz
         self.pressure_form = pressure_form
+        self.water_continuity = water_continuity
         self.air_phase = air_phase
         self.oxygen = oxygen
         self.hydrodynamics = hydrodynamics
@@ -154,8 +171,11 @@ class ReaerationScheme(Scheme):
         self.validate()
         self.air_phase = bool(self.air_phase and self.air)
         self.fluids = [self.water] + ([self.air] if self.air_phase else [])
-        # The arrays that carry water: the water and its inflow buffers.
-        self.waters = [self.water] + self.inlets
+        # The arrays that carry each phase: the phase and its buffers.
+        self.waters = [self.water] + self.water_buffers
+        self.airs = [self.air] + self.air_buffers if self.air_phase else []
+        self.buffers = self.water_buffers + (
+            self.air_buffers if self.air_phase else [])
         self.h0 = self.hdx*self.dp
         self.B = self.rho0_water*self.c0_water**2/self.gamma_water
         if self.c0_air is None:
@@ -164,8 +184,10 @@ class ReaerationScheme(Scheme):
             self.B_air = self.rho0_air*self.c0_air**2/self.gamma_air
         self.c_air = (self.gamma_air*self.B_air/self.rho0_air)**0.5
         # A background pressure needs the air to hold it: on a free surface
-        # without air it would push the surface particles out.
-        default_p_b = 0.02*self.B if self.air_phase else 0.0
+        # without air it would push the surface particles out. It scales
+        # with the air's B (= B_water in the paper): p_b/rho_air above
+        # c_air^2 makes the air unstable (docs/theory.md).
+        default_p_b = 0.02*self.B_air if self.air_phase else 0.0
         self.background_pressure = (
             default_p_b if self.p_b is None else self.p_b
         )
@@ -198,6 +220,9 @@ class ReaerationScheme(Scheme):
             raise InputError('c0_air must be > 0, got %r' % self.c0_air)
         if not self.sigma_t > 0:
             raise InputError('sigma_t must be > 0, got %r' % self.sigma_t)
+        if self.water_continuity not in WATER_CONTINUITY:
+            raise InputError('water_continuity must be one of %s, got %r' % (
+                WATER_CONTINUITY, self.water_continuity))
         if self.pressure_form not in PRESSURE_FORMS:
             raise InputError('pressure_form must be one of %s, got %r' % (
                 sorted(PRESSURE_FORMS), self.pressure_form))
@@ -223,13 +248,17 @@ class ReaerationScheme(Scheme):
                            help="Air's sound speed (m/s); default: the "
                            "paper's B_air = B_water.")
         group.add_argument('--p-b', dest='p_b', type=float, default=None,
-                           help='Background pressure (Pa); default 0.02 B.')
+                           help='Background pressure (Pa); default 0.02 '
+                           'B_air.')
         group.add_argument('--alpha-c', dest='alpha_c', type=float,
                            default=None,
                            help='Cohesion coefficient of the air, eq. (12).')
         group.add_argument('--pressure-form', dest='pressure_form',
                            choices=sorted(PRESSURE_FORMS), default=None,
                            help='Pressure gradient across the interface.')
+        group.add_argument('--water-continuity', dest='water_continuity',
+                           choices=WATER_CONTINUITY, default=None,
+                           help="Sources of the water's continuity equation.")
         add_bool_argument(group, 'air-phase', dest='air_phase', default=None,
                           help='Simulate the air phase.')
         add_bool_argument(group, 'oxygen', dest='oxygen', default=None,
@@ -250,8 +279,8 @@ class ReaerationScheme(Scheme):
 
     def consume_user_options(self, options):
         names = ['alpha', 'beta', 'xsph_eps', 'c0_water', 'c0_air', 'p_b',
-                 'alpha_c', 'pressure_form', 'air_phase', 'oxygen',
-                 'hydrodynamics', 'turbulent_diffusion', 'D_mol', 'Cs',
+                 'alpha_c', 'pressure_form', 'water_continuity', 'air_phase',
+                 'oxygen', 'hydrodynamics', 'turbulent_diffusion', 'D_mol', 'Cs',
                  'theta']
         data = dict((name, self._smart_getattr(options, name))
                     for name in names)
@@ -289,8 +318,8 @@ class ReaerationScheme(Scheme):
                 steppers[name] = FluidDOStep() if with_do else FluidStep()
             for name in self.solids:
                 steppers[name] = WallStep()
-            for name in self.inlets:
-                steppers[name] = InletStep()
+            for name in self.buffers:
+                steppers[name] = BufferStep()
         else:
             steppers[self.water] = FrozenDOStep()
         if extra_steppers is not None:
@@ -308,8 +337,8 @@ class ReaerationScheme(Scheme):
     def get_equations(self):
         water, solids = self.water, self.solids
         fluids = self.fluids
-        # The inflow buffers are water as far as their neighbours can tell.
-        fluid_sources = fluids + self.inlets
+        # The buffers are fluid as far as their neighbours can tell.
+        fluid_sources = self.waters + self.airs
         everything = fluid_sources + solids
         groups = []
 
@@ -317,13 +346,13 @@ class ReaerationScheme(Scheme):
                                  gamma=self.gamma_water,
                                  p_b=self.background_pressure)]
         if self.hydrodynamics:
-            for name in self.inlets:
+            for name in self.water_buffers:
                 eos.append(TaitEOSBackground(
                     name, None, rho0=self.rho0_water, B=self.B,
                     gamma=self.gamma_water, p_b=self.background_pressure))
-            if self.air_phase:
+            for name in self.airs:
                 eos.append(TaitEOSBackground(
-                    self.air, None, rho0=self.rho0_air, B=self.B_air,
+                    name, None, rho0=self.rho0_air, B=self.B_air,
                     gamma=self.gamma_air, p_b=self.background_pressure))
             for name in solids:
                 eos.append(WallTaitEOS(
@@ -341,16 +370,20 @@ class ReaerationScheme(Scheme):
                 pairwise.extend([
                     BodyForce(dest=name, sources=None, fx=self.gx,
                               fy=self.gy, fz=self.gz),
-                    ContinuityEquation(dest=name, sources=everything),
+                    ContinuityEquation(dest=name, sources=(
+                        self.waters + solids
+                        if name == water and
+                        self.water_continuity == 'water-walls'
+                        else everything)),
                     pressure_gradient(dest=name, sources=everything),
                     MonaghanArtificialViscosity(
                         dest=name, sources=everything, alpha=self.alpha,
                         beta=self.beta),
                 ])
+                same_phase = self.waters if name == water else self.airs
                 if name == self.air and self.cohesion > 0:
-                    pairwise.append(Cohesion(dest=name, sources=[name],
+                    pairwise.append(Cohesion(dest=name, sources=same_phase,
                                              alpha_c=self.cohesion))
-                same_phase = [name] + (self.inlets if name == water else [])
                 pairwise.append(XSPHCorrection(dest=name, sources=same_phase,
                                                eps=self.xsph_eps))
                 if name == water and self.oxygen:
@@ -374,8 +407,8 @@ class ReaerationScheme(Scheme):
         if self.air_phase:
             eqs.extend([
                 FluidNeighbourCount(dest=water,
-                                    sources=self.fluids + self.inlets),
-                InterfacialSource(dest=water, sources=[self.air], dp=self.dp,
+                                    sources=self.waters + self.airs),
+                InterfacialSource(dest=water, sources=self.airs, dp=self.dp,
                                   Cs=self.Cs, theta=self.theta,
                                   sigma_t=self.sigma_t, alpha=self.alpha,
                                   nu_w=self.nu_water),
@@ -398,7 +431,8 @@ class ReaerationScheme(Scheme):
         Arrays of a switched-off air phase are left alone."""
         for pa in particles:
             props = self.required_properties(pa.name)
-            if pa.name == self.air and not self.air_phase:
+            if not self.air_phase and pa.name in [self.air] + \
+                    self.air_buffers:
                 continue
             if not props:
                 continue

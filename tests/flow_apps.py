@@ -21,7 +21,7 @@ class Channel(Application):
 
     def create_scheme(self):
         return ReaerationScheme(water='water', air=None, solids=['wall'],
-                                inlets=['inlet'], dim=2, dp=self.dp,
+                                water_buffers=['inlet'], dim=2, dp=self.dp,
                                 c0_water=10.0, oxygen=True)
 
     def configure_scheme(self):
@@ -53,11 +53,11 @@ class Channel(Application):
 
     def create_tools(self):
         buf = self.buffer_columns*self.dp
-        self.flow = FlowBoundaries(self.particles, inlet='inlet',
-                                   water='water', x_in=0.0,
+        self.flow = FlowBoundaries(self.particles, inflow={'inlet': 'water'},
+                                   x_in=0.0,
                                    buffer_length=buf,
                                    x_out=self.length + 0.05,
-                                   outflow_arrays=['water'])
+                                   outflow={'water': None})
         guard = BlowUpGuard(self.solver,
                             bounds=(-buf, self.length + 0.1, -0.3, 0.2),
                             dt_reference=self.scheme.get_timestep())

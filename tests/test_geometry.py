@@ -311,10 +311,16 @@ def test_fluid_is_clear_of_the_walls(chanson, cheng):
 
 
 def test_water_and_air(chanson, cheng):
-    # Chanson pool: 0.5 m x (0.9 + 0.105 - 0.6) m = 0.2025 m^2 -> 3164
-    # particles of 0.008^2; Cheng: 0.3 m x 0.8 m = 0.24 m^2 -> 15000 of
-    # 0.004^2 (less the dp/2 clearance rows)
-    for g, n in ((chanson, 3164), (cheng, 15000)):
+    # The pool fills everything below the pool level up to where the crest
+    # begins: Chanson 0.5 m x 0.405 m = 0.2025 m^2 (3164 particles of
+    # 0.008^2) plus the 0.0067 m^2 over the rounded corner; Cheng
+    # 0.3 m x 0.8 m = 0.24 m^2 (15000 of 0.004^2) plus the space over the
+    # upstream quadrant. Expected: the area under the pool level and over
+    # the solid, by quadrature (less the dp/2 clearance rows: 2 %).
+    for g in (chanson, cheng):
+        xq = np.linspace(g.x_start, g.water_x_end, 200001)
+        area = np.trapezoid(np.maximum(g.pool_level - g.surface(xq), 0.0), xq)
+        n = area/g.dp**2
         wx, wy = g.water_points()
         assert wx.size == pytest.approx(n, rel=0.02)
         assert np.all(wy <= g.pool_level) and np.all(wx <= g.water_x_end)
@@ -384,3 +390,30 @@ def test_chanson_velocity_probe_lines(chanson):
         # normal to the pseudo-bottom: (sin 21.8, cos 21.8)
         assert (x[-1] - ex)/0.1 == pytest.approx(0.37139, rel=1e-4)
         assert (y[-1] - ey)/0.1 == pytest.approx(0.92848, rel=1e-4)
+
+
+@pytest.mark.parametrize('make', [ChengSpillway, ChansonChute])
+def test_duct_lid(make):
+    """The lid of the air duct: at the box top over the crest, the given
+    normal distance above the pseudo-bottom on the chute, above the solid
+    everywhere, its wall particles above it and >= dp apart from the
+    fluid below."""
+    from sphreaer_pysph.geometry import duct_lid
+    g = make(back_wall=False)
+    band = 2.0*g.dc
+    lid = duct_lid(g, band, x_from=g.x_start - 0.05)
+    x = np.linspace(g.x_start, g.x_end, 2001)
+    top = lid.elevation(x)
+    assert np.all(top <= g.y_top + 1e-12)
+    assert np.all(top - g.surface(x) >= band - 1e-9)
+    x0, y0 = g.chute_start
+    xt = g.toe[0]
+    mid = (x > x0 + 0.3*(xt - x0)) & (x < x0 + 0.7*(xt - x0))
+    normal = (top[mid] - g.pseudo_bottom(x[mid]))*np.cos(
+        np.radians(g.chute_angle))
+    assert np.allclose(normal, band, rtol=1e-9)
+    xl, yl, k = lid.wall_points(g.dp, 3)
+    assert np.all(yl >= lid.elevation(xl) + 0.5*g.dp*(1 - 1e-6))
+    d = lid.signed_distance(xl, yl)
+    assert np.all(d < 0)
+    assert set(np.unique(k)) == {0, 1, 2}

@@ -1,0 +1,107 @@
+"""Cheng's WES-crested stepped spillway: DO at seven points (Table 4, 5).
+
+Cheng, X. "Experimental study of reaeration of stepped spillways" (2004)
+and Cheng, X., Chen, Y. & Luo, L. "Numerical simulation of air-water
+two-phase flow over stepped spillways", Sci. China E 49 (2006) 674-684;
+the case of Wan et al., Water 2017, 9, 565, Section 5 (Tables 2-5): a WES
+crest y = 0.0304 x^1.85 (cm) meeting a 1:0.75 chute at T = (0.4145,
+0.2987) m, 40 steps 0.033 x 0.025 m, q = 0.0168 m^2/s, DO 1.29 mg/L at the
+crest, saturation 10.48 mg/L. The experiment's DO at points 2..7 and r'' at
+the toe are Table 4 and Table 5.
+
+The geometry is :class:`sphreaer_pysph.geometry.ChengSpillway`
+(docs/geometry.md), the flow domain :class:`sphreaer_pysph.spillway.SpillwayScene`
+(docs/scenes.md), the monitoring points the data file
+``sphreaer_pysph/data/cheng_points.json``. Writes results.json
+(docs/results.md), do_profile.png and snapshot.png in the output folder.
+"""
+import os
+
+import numpy as np
+
+from sphreaer_pysph import probes
+from sphreaer_pysph.errors import InputError
+from sphreaer_pysph.geometry import ChengSpillway
+from sphreaer_pysph.spillway import SpillwayScene
+
+
+class ChengScene(SpillwayScene):
+    case = 'cheng'
+    default_dp = 0.004          # Table 3
+    default_q = 0.0168          # Table 2
+    default_tf = 2.0
+    # The paper's tank is Hs = 0.8 m deep; 0.1 m gives the same flow over
+    # the crest for 1/8 of the reservoir's particles (docs/scenes.md).
+    default_tank_depth = 0.1
+    Cu = ChengSpillway.Cu       # Table 2
+    Cs = ChengSpillway.Cs       # Table 2
+    c0_water = 35.0             # Table 3
+
+    def make_geometry(self, dp, q, tank_depth):
+        if not (tank_depth is not None and tank_depth > 0):
+            raise InputError('--tank-depth must be > 0, got %r' % tank_depth)
+        try:
+            return ChengSpillway(dp=dp, q=q, tank_depth=tank_depth,
+                                 reservoir_length=0.15, back_wall=False)
+        except ValueError as exc:
+            raise InputError('--tank-depth %g m: %s' % (tank_depth, exc))
+
+    def case_results(self, arrays, times, window):
+        g = self.geometry
+        points = g.monitoring_points()
+        px = np.array([p.x for p in points])
+        py = np.array([p.y for p in points])
+        C, inside = [], []
+        for i in window:
+            s = probes.sample(arrays[i], px, py)
+            C.append(s['C'])
+            inside.append(s['in_water'])
+        C, inside = np.array(C), np.array(inside)
+        mean, wet = probes.masked_mean(C, inside)
+        out = dict(points=[dict(number=p.number, x=p.x, y=p.y,
+                                step=p.step, do=mean[k],
+                                wet_fraction=wet[k])
+                           for k, p in enumerate(points)])
+        Cd = mean[-1]
+        Cs, Cu = self.scheme.Cs, self.Cu
+        if np.isfinite(Cd):
+            T = probes.water_temperature(Cs)
+            E = probes.transfer_efficiency(Cs, Cu, Cd)
+            out.update(r_double_prime=probes.deficit_ratio(Cs, Cu, Cd),
+                       E=E, water_temperature=T,
+                       E20=probes.efficiency_at_20C(E, T))
+            out['r_double_prime_error'] = \
+                out['r_double_prime']/probes.TABLE5_EXPERIMENT - 1.0
+        if np.all(np.isfinite(mean[1:])):
+            out['table4'] = probes.table4_errors(mean[1:])
+        return out
+
+    def case_plots(self, results):
+        import matplotlib
+        matplotlib.use('Agg')
+        from matplotlib import pyplot as plt
+        pts = results['points']
+        n = [p['number'] for p in pts]
+        do = [np.nan if p['do'] is None else p['do'] for p in pts]
+        fig, ax = plt.subplots(figsize=(6, 4))
+        ax.plot(n, do, 'o-', label='sphreaer_pysph')
+        ax.plot(range(2, 8), probes.TABLE4_EXPERIMENT, 's',
+                label='experiment (Table 4)')
+        ax.plot(range(2, 8), probes.TABLE4_PAPER_SPH, '^',
+                label='Wan et al. SPH (Table 4)')
+        ax.axhline(self.Cu, color='grey', lw=0.5)
+        ax.set_xlabel('monitoring point')
+        ax.set_ylabel('DO (mg/L)')
+        ax.set_title('Cheng spillway, dp = %g m, t = %.2f-%.2f s' % (
+            self.dp, results['averaging']['t_from'],
+            results['averaging']['t_to']))
+        ax.legend()
+        fig.tight_layout()
+        fig.savefig(os.path.join(self.output_dir, 'do_profile.png'), dpi=120)
+        plt.close(fig)
+
+
+if __name__ == '__main__':
+    app = ChengScene()
+    app.run()
+    app.post_process(app.info_filename)

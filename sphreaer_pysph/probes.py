@@ -1,0 +1,233 @@
+"""Probes of the spillway scenes, computed from PySPH output files.
+
+Analysis apart from simulation: everything here reads saved particle data
+(``pysph.solver.utils.load``), so ``sphreaer report`` recomputes it for a
+finished or interrupted run.
+
+Point values are SPH (Shepard) interpolations with the model's kernel,
+WendlandQuintic in 2-D with support 2h, written in NumPy: the probes are a
+few hundred points, and a direct sum over the particles is exact and needs
+no compiled code (PySPH's ``Interpolator`` would compile an equation set).
+
+At a point x the water fraction, the DO and the velocity are
+
+.. math::
+
+    \\phi_w = \\frac{\\sum_{water} V_j W_j}{\\sum_{water, air} V_j W_j},\\qquad
+    C = \\frac{\\sum_{water} V_j C_j W_j}{\\sum_{water} V_j W_j},\\qquad
+    \\mathbf{u} = \\frac{\\sum_{water} V_j \\mathbf{u}_j W_j}
+                      {\\sum_{water} V_j W_j}
+
+with :math:`V_j = m_j/\\rho_j`; a sample counts as in the water when
+:math:`\\phi_w \\ge 1/2`.
+"""
+import math
+
+import numpy as np
+
+#: Table 4 of the paper: DO (mg/L) at points 2..7.
+TABLE4_EXPERIMENT = (2.94, 3.40, 4.01, 4.32, 4.91, 5.31)
+TABLE4_PAPER_SPH = (2.12, 3.21, 3.74, 4.62, 4.92, 5.02)
+#: Table 5: r'' = (Cs - Cu)/(Cs - Cd).
+TABLE5_EXPERIMENT = 1.78
+TABLE5_PAPER_SPH = 1.68
+
+WATER_ARRAYS = ('water',)
+AIR_ARRAYS = ('air',)
+
+
+def wendland_quintic(r, h):
+    """PySPH's 2-D WendlandQuintic: 7/(4 pi h^2) (1 - q/2)^4 (2q + 1),
+    q = r/h < 2."""
+    q = r/h
+    w = np.where(q < 2.0, (1.0 - 0.5*q)**4*(2.0*q + 1.0), 0.0)
+    return 7.0/(4.0*math.pi*h*h)*w
+
+
+def kernel_sums(px, py, x, y, h, weights, chunk=256):
+    """For each probe point (px, py): the sums sum_j weights[k][j] W(p - x_j)
+    for every row k of ``weights`` (shape (K, N)); direct, in chunks of
+    probe points. Returns an array (K, P)."""
+    px, py = np.atleast_1d(px), np.atleast_1d(py)
+    weights = np.atleast_2d(weights)
+    out = np.zeros((weights.shape[0], px.size))
+    if x.size == 0:
+        return out
+    # only particles within the bounding box of the probes (+2h) matter
+    pad = 2.0*np.max(h)
+    box = ((x > px.min() - pad) & (x < px.max() + pad) &
+           (y > py.min() - pad) & (y < py.max() + pad))
+    x, y, h, weights = x[box], y[box], h[box], weights[:, box]
+    for a in range(0, px.size, chunk):
+        dx = px[a:a + chunk, None] - x[None, :]
+        dy = py[a:a + chunk, None] - y[None, :]
+        W = wendland_quintic(np.hypot(dx, dy), h[None, :])
+        out[:, a:a + chunk] = weights @ W.T
+    return out
+
+
+def sample(arrays, px, py):
+    """Water fraction, DO and water velocity at the points (px, py) from
+    one output's ``arrays`` (a dict name -> ParticleArray). Returns a dict
+    of arrays: ``phi`` (water fraction), ``C`` (NaN without DO), ``u``,
+    ``v``, ``in_water`` (phi >= 1/2)."""
+    px, py = np.atleast_1d(px).astype(float), np.atleast_1d(py).astype(float)
+
+    def gather(names, props):
+        cols = dict((p, []) for p in props)
+        for name in names:
+            pa = arrays.get(name)
+            if pa is None or pa.get_number_of_particles() == 0:
+                continue
+            for p in props:
+                if p in pa.properties:
+                    cols[p].append(pa.get(p))
+                else:
+                    cols[p].append(np.full(pa.get_number_of_particles(),
+                                           np.nan))
+        return dict((p, np.concatenate(v) if v else np.zeros(0))
+                    for p, v in cols.items())
+
+    w = gather(WATER_ARRAYS, ['x', 'y', 'h', 'm', 'rho', 'u', 'v', 'C'])
+    a = gather(AIR_ARRAYS, ['x', 'y', 'h', 'm', 'rho'])
+    Vw = w['m']/w['rho'] if w['x'].size else w['x']
+    Va = a['m']/a['rho'] if a['x'].size else a['x']
+    has_C = w['C'].size > 0 and np.all(np.isfinite(w['C']))
+    C = w['C'] if has_C else np.zeros_like(Vw)
+    sw = kernel_sums(px, py, w['x'], w['y'], w['h'],
+                     np.vstack([Vw, Vw*C, Vw*w['u'], Vw*w['v']]))
+    sa = kernel_sums(px, py, a['x'], a['y'], a['h'], Va[None, :])[0]
+    total = sw[0] + sa
+    with np.errstate(invalid='ignore', divide='ignore'):
+        phi = np.where(total > 0, sw[0]/total, 0.0)
+        Cp = np.where(sw[0] > 0, sw[1]/sw[0], np.nan) if has_C \
+            else np.full(px.size, np.nan)
+        u = np.where(sw[0] > 0, sw[2]/sw[0], np.nan)
+        v = np.where(sw[0] > 0, sw[3]/sw[0], np.nan)
+    return dict(phi=phi, C=Cp, u=u, v=v, in_water=phi >= 0.5)
+
+
+def section_discharge(arrays, x_section, width, names=WATER_ARRAYS):
+    """Discharge per unit width (m^2/s) through the vertical section at
+    ``x_section``: (1/width) sum of V_j u_j over the water particles within
+    width/2 of it (a box-filtered flux, exact for a uniform flow)."""
+    q = 0.0
+    for name in names:
+        pa = arrays.get(name)
+        if pa is None or pa.get_number_of_particles() == 0:
+            continue
+        near = np.abs(pa.get('x') - x_section) < 0.5*width
+        q += float(np.sum(pa.get('m')[near]/pa.get('rho')[near] *
+                          pa.get('u')[near]))
+    return q/width
+
+
+def averaging_window(times, average_from=None, fraction=0.4):
+    """Indices of the output times used for the time averages: those at or
+    after ``average_from``, or the last ``fraction`` of the run."""
+    times = np.asarray(times)
+    if len(times) == 0:
+        return np.zeros(0, dtype=int)
+    if average_from is None:
+        average_from = times[-1] - fraction*(times[-1] - times[0])
+    return np.nonzero(times >= average_from - 1e-12)[0]
+
+
+def masked_mean(values, mask, axis=0):
+    """Mean of ``values`` where ``mask`` along ``axis`` (NaN where none),
+    and the fraction of samples used."""
+    values = np.where(mask, values, 0.0)
+    n = mask.sum(axis=axis)
+    with np.errstate(invalid='ignore', divide='ignore'):
+        mean = np.where(n > 0, values.sum(axis=axis)/np.maximum(n, 1),
+                        np.nan)
+    return mean, n/float(mask.shape[axis])
+
+
+# -- DO numbers of Table 5 and their 20 C equivalents --------------------------
+def deficit_ratio(Cs, Cu, Cd):
+    """r'' = (Cs - Cu)/(Cs - Cd) of Table 5 (Cd: DO at the toe)."""
+    return (Cs - Cu)/(Cs - Cd)
+
+
+def transfer_efficiency(Cs, Cu, Cd):
+    """E = (Cd - Cu)/(Cs - Cu) = 1 - 1/r'': the fraction of the deficit the
+    spillway removes (Gulliver, Thene & Rindels 1990)."""
+    return (Cd - Cu)/(Cs - Cu)
+
+
+def saturation_do(T_celsius):
+    """Saturation DO of fresh water at 1 atm (mg/L), APHA Standard Methods
+    4500-O (Benson & Krause 1984):
+    ln Cs = -139.34411 + 1.575701e5/T - 6.642308e7/T^2 + 1.243800e10/T^3
+    - 8.621949e11/T^4, T in kelvin."""
+    T = np.asarray(T_celsius, dtype=float) + 273.15
+    return np.exp(-139.34411 + 1.575701e5/T - 6.642308e7/T**2 +
+                  1.243800e10/T**3 - 8.621949e11/T**4)
+
+
+def water_temperature(Cs, lo=0.0, hi=40.0):
+    """The water temperature (C) at which :func:`saturation_do` is ``Cs``
+    (bisection; Cs falls with T)."""
+    if not saturation_do(hi) <= Cs <= saturation_do(lo):
+        raise ValueError('Cs = %g mg/L is outside 0..40 C' % Cs)
+    for _ in range(60):
+        mid = 0.5*(lo + hi)
+        if saturation_do(mid) > Cs:
+            lo = mid
+        else:
+            hi = mid
+    return 0.5*(lo + hi)
+
+
+def efficiency_at_20C(E, T_celsius):
+    """Gulliver et al. (1990): 1 - E20 = (1 - E)^(1/f),
+    f = 1 + 2.1e-2 (T - 20) + 8.26e-5 (T - 20)^2."""
+    d = T_celsius - 20.0
+    f = 1.0 + 2.103e-2*d + 8.261e-5*d*d
+    return 1.0 - (1.0 - E)**(1.0/f)
+
+
+def table4_errors(do_points_2_to_7, reference=TABLE4_EXPERIMENT):
+    """Relative errors against Table 4's experiment, their mean |.| and the
+    worst |.|."""
+    c = np.asarray(do_points_2_to_7, dtype=float)
+    ref = np.asarray(reference, dtype=float)
+    rel = (c - ref)/ref
+    return dict(relative=rel.tolist(), mean_abs=float(np.mean(np.abs(rel))),
+                worst_abs=float(np.max(np.abs(rel))))
+
+
+# -- velocity profiles and the inception of aeration ---------------------------
+def clear_water_depth(y, air_fraction):
+    """Y90 (the first y where the air fraction reaches 0.9) and the
+    equivalent clear-water depth d = integral_0^Y90 (1 - C) dy (Chanson)."""
+    y = np.asarray(y)
+    c = np.asarray(air_fraction)
+    above = np.nonzero(c >= 0.9)[0]
+    if len(above) == 0:
+        return float('nan'), float('nan')
+    j = above[0]
+    if j == 0:
+        return 0.0, 0.0
+    # linear interpolation of Y90 between samples j-1 and j
+    y90 = y[j - 1] + (0.9 - c[j - 1])*(y[j] - y[j - 1])/(c[j] - c[j - 1])
+    yy = np.concatenate([y[:j], [y90]])
+    cc = np.concatenate([c[:j], [0.9]])
+    return float(y90), float(np.trapezoid(1.0 - cc, yy))
+
+
+def inception_step(steps, y, air_fraction, threshold=0.05):
+    """The step of the inception of free-surface aeration: the first step
+    (in ``steps`` order) whose time-averaged air fraction at half its
+    clear-water depth d/2 (:func:`clear_water_depth`) is >= ``threshold``:
+    air has entered the body of the flow, not just the kernel-smoothed free
+    surface (at d/2 the surface is >= 2h away once d >= 4h). None if no
+    step is aerated. ``air_fraction`` has one row per step."""
+    for k, c in zip(steps, air_fraction):
+        y90, d = clear_water_depth(y, c)
+        if not np.isfinite(d) or d <= 0:
+            continue
+        if np.interp(0.5*d, y, c) >= threshold:
+            return int(k)
+    return None

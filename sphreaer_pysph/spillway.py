@@ -1,0 +1,594 @@
+"""The machinery both spillway scenes share: a PySPH ``Application`` that
+builds a spillway of :mod:`sphreaer_pysph.geometry` with a steady two-phase
+inflow, an outflow past the toe and the air in a duct over the flow.
+
+The flow domain (docs/scenes.md):
+
+* the **solid** of the scene (reservoir floor, crest, steps, downstream
+  floor; no back wall), with three layers of dynamic wall particles;
+* a **lid** over the flow (:func:`geometry.duct_lid`), horizontal over the
+  reservoir and the crest, then parallel to the pseudo-bottom at a normal
+  distance ``--air-band`` above it, and over the downstream floor: the air
+  is held in a duct between the solid and the lid. (The paper fills a box
+  with air; a duct holds the air where the water needs it, for a fraction of
+  the particles: a cost lever of docs/accuracy_cost.md.) No air surface is
+  free, so the background pressure p_b pushes nothing out;
+* the **inflow** at the reservoir's upstream end: a buffer of water
+  (depth from the reservoir floor to the pool level, velocity
+  U = q / depth, DO = the case's inflow DO) under a buffer of air moving at
+  the same velocity, both ``buffer_columns`` particles long;
+* the **outflow** near the end of the downstream floor: water and air that
+  cross ``x_out`` move into outlet buffers, where they keep their
+  horizontal velocity and their density, and are removed ``outlet_length``
+  further on (:class:`inflow.FlowBoundaries`);
+* a warm start (``--warm-start``, the default): the reservoir at rest and
+  hydrostatic, and a layer over the crest and down the chute that carries
+  q (:meth:`SpillwayScene.warm_start_water`); or, with
+  ``--no-warm-start``, a dry chute.
+
+Subclasses give the geometry and the case's numbers, and their own
+post-processing (:mod:`sphreaer_pysph.probes`).
+"""
+import json
+import os
+import subprocess
+import time
+
+import numpy as np
+from pysph.solver.application import Application
+from pysph.sph.scheme import add_bool_argument
+from pysph.solver.tools import Tool
+
+from .errors import InputError
+from .geometry import cell_lattice, duct_lid
+from .guard import BlowUpGuard
+from .inflow import FlowBoundaries
+from .particles import hydrostatic_water_density, make_phase
+from .scheme import ReaerationScheme
+
+#: particles of the critical depth dc = (q^2/g)^(1/3) at the coarsest dp:
+#: the clear-water depth on a steep chute is about 0.35 dc (shared notes),
+#: so this keeps at least ~2 particles across the thinnest flow.
+MIN_PARTICLES_PER_DC = 5.0
+
+BUDGET_FILE = 'flow_budget.json'
+
+
+class RunRecord(Tool):
+    """Writes, every ``every`` steps and at the last step, what the output files
+    do not hold: the open boundaries' mass and DO budgets, the step count,
+    the particle-steps and the wall time, as ``flow_budget.json`` in the
+    output folder (docs/results.md)."""
+
+    def __init__(self, app, flow, every=200):
+        self.app = app
+        self.flow = flow
+        self.every = int(every)
+        self.particle_steps = 0
+        self.start = time.time()
+        self.history = []
+
+    def post_step(self, solver):
+        n = sum(pa.get_number_of_particles(real=True)
+                for pa in solver.particles)
+        self.particle_steps += n
+        # post_step runs before the solver advances t and count
+        if (solver.count + 1) % self.every == 0 or \
+                solver.t + 1.5*solver.dt >= solver.tf:
+            self.write(solver, solver.t + solver.dt, solver.count + 1)
+
+    def write(self, solver, t, step):
+        b = self.flow.budget()
+        stored = dict((pa.name, float(np.sum(pa.m[:pa.get_number_of_particles(
+            real=True)]))) for pa in solver.particles
+            if pa.name in b['mass_in'])
+        water = [pa for pa in solver.particles if pa.name == self.flow.water]
+        if water and 'C' in water[0].properties:
+            w = water[0]
+            n = w.get_number_of_particles(real=True)
+            do_stored = 1e3*float(np.sum(w.m[:n]*w.C[:n]/w.rho[:n]))
+        else:
+            do_stored = None
+        self.history.append(dict(
+            t=t, step=step, wall_time=time.time() - self.start,
+            particle_steps=self.particle_steps, stored=stored,
+            do_stored=do_stored, **b))
+        path = os.path.join(self.app.output_dir, BUDGET_FILE)
+        if self.app.rank == 0:
+            with open(path + '.tmp', 'w') as f:
+                json.dump(dict(history=self.history), f)
+            os.replace(path + '.tmp', path)
+
+
+def git_commit():
+    """The commit of the checkout the package runs from, or None."""
+    here = os.path.dirname(os.path.abspath(__file__))
+    try:
+        out = subprocess.run(['git', 'rev-parse', 'HEAD'], cwd=here,
+                             capture_output=True, text=True, timeout=10)
+        dirty = subprocess.run(['git', 'status', '--porcelain',
+                                '--untracked-files=no'], cwd=here,
+                               capture_output=True, text=True, timeout=10)
+    except (OSError, subprocess.SubprocessError):
+        return None
+    if out.returncode != 0:
+        return None
+    return out.stdout.strip() + ('-dirty' if dirty.stdout.strip() else '')
+
+
+class SpillwayScene(Application):
+    """A spillway with a steady two-phase inflow and an outflow (module
+    docstring). Subclasses set the class attributes below and
+    :meth:`make_geometry`."""
+
+    #: the case's name in results.json
+    case = None
+    default_dp = None
+    default_q = None
+    default_tf = 2.0
+    #: normal depth of the air duct above the pseudo-bottom, in dc
+    default_air_band = 1.6
+    #: depth of the reservoir (m)
+    default_tank_depth = None
+    #: DO of the inflow (mg/L) and saturation (mg/L)
+    Cu = 0.0
+    Cs = 10.48
+    c0_water = 35.0
+    #: None: the paper's B_air = B_water (docs/scenes.md: a softer air is
+    #: not stable yet in these scenes)
+    c0_air = None
+    buffer_columns = 4
+    plate_columns = 6
+    outlet_columns = 5
+    output_interval = 0.05
+
+    # -- options --------------------------------------------------------------
+    def add_user_options(self, group):
+        group.add_argument('--dp', type=float, default=self.default_dp,
+                           help='Particle spacing (m).')
+        group.add_argument('--q', type=float, default=self.default_q,
+                           help='Discharge per unit width (m^2/s).')
+        group.add_argument('--air-band', dest='air_band', type=float,
+                           default=None,
+                           help='Depth of the air duct normal to the '
+                           'pseudo-bottom (m); default the larger of %g dc '
+                           'and dc/2 + 6 dp.' % self.default_air_band)
+        group.add_argument('--tank-depth', dest='tank_depth', type=float,
+                           default=self.default_tank_depth,
+                           help='Depth of water in the reservoir (m).')
+        group.add_argument('--air-inflow-speed', dest='air_inflow_speed',
+                           type=float, default=None,
+                           help='Speed of the air buffer at the inflow '
+                           '(m/s); default that of the water, q/depth.')
+        add_bool_argument(group, 'warm-start', dest='warm_start',
+                          default=True,
+                          help='Start with water on the chute (a guess of '
+                          'the steady flow) instead of a dry chute.')
+        group.add_argument('--output-interval', dest='output_interval',
+                           type=float, default=self.output_interval,
+                           help='Time between output files (s).')
+        group.add_argument('--average-from', dest='average_from', type=float,
+                           default=None,
+                           help='Start of the time averages of the probes '
+                           '(s); default: the last 40%% of the run.')
+
+    def consume_user_options(self):
+        o = self.options
+        if not (o.q is not None and o.q > 0):
+            raise InputError('--q must be > 0 (m^2/s), got %r' % o.q)
+        if not (o.dp is not None and o.dp > 0):
+            raise InputError('--dp must be > 0 (m), got %r' % o.dp)
+        self.geometry = self.make_geometry(o.dp, o.q, o.tank_depth)
+        dc = self.geometry.dc
+        if o.dp > dc/MIN_PARTICLES_PER_DC:
+            raise InputError(
+                '--dp %g m is too coarse for q = %g m^2/s: the critical depth '
+                'dc = %.4f m needs dp <= dc/%g = %.4f m (several particles '
+                'across the flow)' % (o.dp, o.q, dc, MIN_PARTICLES_PER_DC,
+                                      dc/MIN_PARTICLES_PER_DC))
+        # the chute flow is <= dc/2 deep; above it >= 3 dp (> 2h) of air
+        least = 0.5*dc + 3*o.dp
+        self.air_band = (max(self.default_air_band*dc, 0.5*dc + 6*o.dp)
+                         if o.air_band is None else o.air_band)
+        if not self.air_band >= least:
+            raise InputError('--air-band must be >= dc/2 + 3 dp = %.4f m, '
+                             'got %r' % (least, self.air_band))
+        if not o.output_interval > 0:
+            raise InputError('--output-interval must be > 0, got %r'
+                             % o.output_interval)
+        self.dp = o.dp
+        self.q = o.q
+
+    def make_geometry(self, dp, q, tank_depth):
+        """The scene's :class:`geometry.SpillwayGeometry` (no back wall);
+        raise InputError for an impossible one."""
+        raise NotImplementedError
+
+    # -- scheme ---------------------------------------------------------------
+    def create_scheme(self):
+        return ReaerationScheme(
+            water='water', air='air', solids=['wall'],
+            water_buffers=['inlet', 'outlet'],
+            air_buffers=['air_inlet', 'air_outlet'], dim=2,
+            dp=self.default_dp, c0_water=self.c0_water, c0_air=self.c0_air,
+            Cs=self.Cs)
+
+    def configure_scheme(self):
+        s = self.scheme
+        s.configure(dp=self.dp)
+        tf = self.default_tf
+        dt_out = self.options.output_interval
+        s.configure_solver(tf=tf, pfreq=10**9, output_at_times=list(
+            np.arange(dt_out, 100.0, dt_out)))
+
+    # -- particles ------------------------------------------------------------
+    @property
+    def buffer_length(self):
+        return self.buffer_columns*self.dp
+
+    @property
+    def outlet_length(self):
+        return self.outlet_columns*self.dp
+
+    @property
+    def x_out(self):
+        return self.geometry.x_end - self.outlet_length
+
+    @property
+    def inflow_depth(self):
+        g = self.geometry
+        return g.pool_level - g.reservoir_floor
+
+    @property
+    def inflow_velocity(self):
+        return self.q/self.inflow_depth
+
+    def create_particles(self):
+        g, s, dp = self.geometry, self.scheme, self.dp
+        hdx, layers = s.hdx, g.layers
+        buf = self.buffer_length
+        x0, floor, pool = g.x_start, g.reservoir_floor, g.pool_level
+        self.lid = lid = duct_lid(g, self.air_band, x_from=x0 - buf - 3*dp)
+        U = self.inflow_velocity
+
+        # the fluid lattice: that of geometry.fluid_points, origin (x0, 0)
+        xw, yw = g.water_points()
+        # Hydrostatic pressure from the top row of water particles, where
+        # it equals the air's p_b: with the depth from the pool level the
+        # top row would stand 0.5 rho g dp above the air, which pushes a
+        # soft air off the surface (measured: a gap of 2.5 dp in 10 ms).
+        surface = yw.max()
+
+        def water_rho(y):
+            return hydrostatic_water_density(s, np.maximum(surface - y, 0.0),
+                                             -s.gy)
+
+        xf, yf = g.fluid_points()
+        in_duct = lid.signed_distance(xf, yf) >= 0.5*dp*(1 - 1e-9)
+        air_mask = ~g.water_mask(xf, yf) & in_duct
+        uw, vw = np.zeros_like(xw), np.zeros_like(xw)
+        rw = water_rho(yw)
+        if self.options.warm_start:
+            chute, uc, vc = self.warm_start_water(xf, yf)
+            chute &= air_mask & (xf < self.x_out)
+            air_mask &= ~chute
+            xw, yw = np.concatenate([xw, xf[chute]]), \
+                np.concatenate([yw, yf[chute]])
+            uw = np.concatenate([uw, uc[chute]])
+            vw = np.concatenate([vw, vc[chute]])
+            rw = np.concatenate([rw, np.full(chute.sum(), s.rho0_water)])
+        water = make_phase('water', xw, yw, rho=rw, dp=dp, hdx=hdx,
+                           rho0=s.rho0_water, u=uw, v=vw)
+
+        xb, yb = cell_lattice(x0 - buf, x0, floor, lid.elevation(x0), dp,
+                              origin=(x0, 0.0))
+        xb, yb = xb[yb >= floor + 0.5*dp*(1 - 1e-9)], \
+            yb[yb >= floor + 0.5*dp*(1 - 1e-9)]
+        wet = yb <= pool + 1e-12
+        # The splitter plate: one row of wall particles on the lattice row
+        # above the water's top row, from the upstream end of the buffers
+        # to plate_columns into the reservoir. The water enters under it,
+        # the air over it, and the free surface begins downstream of the
+        # frozen buffers (without it the corner where the two buffers and
+        # the two moving phases met went unstable: docs/scenes.md).
+        y_plate = yb[wet].max() + dp
+        x_plate = x0 + (np.arange(-int(round(buf/dp)) - 3,
+                                  self.plate_columns) + 0.5)*dp
+        on_plate_row = np.abs(yf - y_plate) < 0.5*dp
+        keep_air = air_mask & ~(on_plate_row & (xf < x_plate.max() +
+                                                 0.5*dp))
+        air = make_phase('air', xf[keep_air], yf[keep_air], rho=s.rho0_air,
+                         dp=dp, hdx=hdx, rho0=s.rho0_air)
+        below_lid = lid.signed_distance(xb, yb) >= 0.5*dp*(1 - 1e-9)
+        inlet = make_phase('inlet', xb[wet], yb[wet], rho=water_rho(yb[wet]),
+                           dp=dp, hdx=hdx, rho0=s.rho0_water, u=U)
+        dry = (yb > y_plate + 0.5*dp) & below_lid
+        Ua = U if self.options.air_inflow_speed is None \
+            else self.options.air_inflow_speed
+        air_inlet = make_phase('air_inlet', xb[dry], yb[dry], rho=s.rho0_air,
+                               dp=dp, hdx=hdx, rho0=s.rho0_air, u=Ua)
+        outlet = make_phase('outlet', [], [], rho=s.rho0_water, dp=dp,
+                            hdx=hdx, rho0=s.rho0_water)
+        air_outlet = make_phase('air_outlet', [], [], rho=s.rho0_air, dp=dp,
+                                hdx=hdx, rho0=s.rho0_air)
+
+        xs, ys = g.wall_points()
+        # the reservoir floor continued under the inflow buffer
+        i = np.arange(int(round(buf/dp)) + layers + 1)
+        k = np.arange(layers)
+        xe, ye = np.meshgrid(x0 - (i + 0.5)*dp, floor - (k + 0.5)*dp,
+                             indexing='ij')
+        xl, yl, _ = lid.wall_points(dp, layers)
+        xs = np.concatenate([xs, xe.ravel(), xl, x_plate])
+        ys = np.concatenate([ys, ye.ravel(), yl,
+                             np.full(x_plate.size, y_plate)])
+        under_pool = xs <= g.water_x_end + 1e-12
+        wall = make_phase('wall', xs, ys, dp=dp, hdx=hdx, rho0=s.rho0_water,
+                          rho=np.where(under_pool, water_rho(ys),
+                                       s.rho0_water))
+        particles = [water, inlet, outlet, air, air_inlet, air_outlet, wall]
+        s.setup_properties(particles)
+        for pa in (water, inlet, outlet):
+            if 'C' in pa.properties:
+                pa.C[:] = self.Cu
+        return particles
+
+    #: Darcy friction factor of a skimming flow on steps (Chanson 2002,
+    #: "The hydraulics of stepped chutes and spillways": f ~ 0.2), for the
+    #: velocity of the warm start
+    friction_factor = 0.2
+
+    def warm_start_water(self, x, y):
+        """The water of the warm start at the fluid points (x, y): a layer
+        over the crest and down the chute carrying q, with the step cavities
+        full and at rest. Its speed is the smaller of the frictionless
+        V = sqrt(Uc^2 + 2 g (z_crest - z)) and the uniform-flow velocity
+        q/d_u, d_u = (f q^2/(8 g sin a))^(1/3); its depth q/V, normal to
+        the pseudo-bottom on the chute and to the solid over the crest;
+        its direction along the pseudo-bottom on the chute, along the solid
+        over the crest and horizontal past the toe. Returns (mask, u, v).
+        A guess that only has to be closer to the steady flow than a dry
+        chute (docs/scenes.md)."""
+        g, q, grav = self.geometry, self.q, -self.scheme.gy
+        a = np.radians(g.chute_angle)
+        d_u = (self.friction_factor*q*q/(8.0*grav*np.sin(a)))**(1.0/3.0)
+        z = g.surface(x)
+        V = np.minimum(np.sqrt(g.Uc**2 + 2.0*grav*np.maximum(
+            g.crest_elevation - z, 0.0)), q/d_u)
+        depth = q/V
+        x0, y0 = g.chute_start
+        xt = g.toe[0]
+        on_chute = (x >= x0) & (x <= xt)
+        over_crest = (x > g.water_x_end) & (x < x0)
+        past_toe = x > xt
+        above_pb = (y - g.pseudo_bottom(x))*np.cos(a)
+        layer = np.where(on_chute, above_pb, g.signed_distance(x, y))
+        mask = (x > g.water_x_end) & (layer <= depth)
+        cavity = on_chute & (above_pb < 0.0)
+        # direction of the flow
+        eps = 0.5*self.dp
+        slope = (g.surface(x + eps) - g.surface(x - eps))/(2*eps)
+        tx = np.where(on_chute, np.cos(a),
+                      np.where(over_crest, 1.0/np.sqrt(1 + slope**2), 1.0))
+        ty = np.where(on_chute, -np.sin(a),
+                      np.where(over_crest, slope/np.sqrt(1 + slope**2), 0.0))
+        speed = np.where(cavity, 0.0, V)
+        tx = np.where(past_toe, 1.0, tx)
+        ty = np.where(past_toe, 0.0, ty)
+        return mask, speed*tx, speed*ty
+
+    # -- tools ----------------------------------------------------------------
+    def create_tools(self):
+        g = self.geometry
+        outflow = {'water': 'outlet'}
+        inflow = {'inlet': 'water'}
+        if self.scheme.air_phase:
+            outflow['air'] = 'air_outlet'
+            inflow['air_inlet'] = 'air'
+        self.flow = FlowBoundaries(
+            self.particles, inflow=inflow, x_in=g.x_start,
+            buffer_length=self.buffer_length, x_out=self.x_out,
+            outflow=outflow, outlet_length=self.outlet_length)
+        xmin, xmax, ymin, ymax = g.bounds(layers=g.layers)
+        guard = BlowUpGuard(self.solver, bounds=(
+            xmin - self.buffer_length, xmax, ymin, ymax),
+            dt_reference=self.scheme.get_timestep())
+        self.record = RunRecord(self, self.flow)
+        return [guard, self.flow, self.record]
+
+    # -- results ----------------------------------------------------------------
+    def parameters(self):
+        """Everything that defines the run, for results.json."""
+        s = self.scheme
+        names = ['dp', 'hdx', 'c0_water', 'c_air', 'B', 'B_air',
+                 'background_pressure', 'cohesion', 'alpha', 'beta',
+                 'xsph_eps', 'pressure_form', 'water_continuity',
+                 'air_phase', 'oxygen',
+                 'hydrodynamics', 'D_mol', 'Cs', 'theta', 'sigma_t',
+                 'turbulent_diffusion', 'cfl']
+        p = dict((n, getattr(s, n)) for n in names)
+        p.update(q=self.q, air_band=self.air_band,
+                 warm_start=bool(self.options.warm_start),
+                 tank_depth=self.inflow_depth, Cu=self.Cu,
+                 inflow_velocity=self.inflow_velocity,
+                 output_interval=self.options.output_interval,
+                 x_in=self.geometry.x_start, x_out=self.x_out,
+                 outlet_length=self.outlet_length, openmp=bool(
+                     getattr(self.options, 'with_openmp', False)))
+        return p
+
+    # -- post-processing --------------------------------------------------------
+    def post_process(self, info_fname):
+        """results.json and the plots of the run in its output folder, from
+        its output files and ``flow_budget.json`` (docs/results.md)."""
+        from pysph.solver.utils import load
+        from . import probes
+        self.read_info(info_fname)
+        if len(self.output_files) == 0:
+            return None
+        data = [load(f) for f in self.output_files]
+        times = np.array([d['solver_data']['t'] for d in data])
+        window = probes.averaging_window(times, self.options.average_from)
+        arrays = [d['arrays'] for d in data]
+        results = dict(case=self.case, parameters=self.parameters(),
+                       commit=git_commit(), command=self._command(),
+                       output_dir=os.path.abspath(self.output_dir),
+                       t_end=float(times[-1]),
+                       averaging=dict(t_from=float(times[window[0]]),
+                                      t_to=float(times[-1]),
+                                      samples=int(len(window))))
+        results.update(self._run_numbers(data))
+        results['budgets'] = self._budgets(arrays)
+        results['discharge'] = self._discharges(arrays, times, window)
+        results.update(self.case_results(arrays, times, window))
+        path = os.path.join(self.output_dir, 'results.json')
+        with open(path, 'w') as f:
+            json.dump(_jsonable(results), f, indent=1)
+        self.plot_snapshot(arrays[-1], times[-1])
+        self.case_plots(results)
+        return results
+
+    def case_results(self, arrays, times, window):
+        """The case's probe values (a dict merged into results.json)."""
+        return {}
+
+    def case_plots(self, results):
+        """The case's PNG plots."""
+
+    def _command(self):
+        args = getattr(self, 'args', None) or []
+        return 'sphreaer run %s %s' % (self.fname, ' '.join(args))
+
+    def _budget_history(self):
+        path = os.path.join(self.output_dir, BUDGET_FILE)
+        if not os.path.exists(path):
+            return []
+        with open(path) as f:
+            return json.load(f)['history']
+
+    def _run_numbers(self, data):
+        h = self._budget_history()
+        last = h[-1] if h else {}
+        return dict(steps=int(data[-1]['solver_data'].get('count', 0)),
+                    particle_steps=last.get('particle_steps'),
+                    wall_time=last.get('wall_time'),
+                    particles_initial=dict(
+                        (n, int(pa.get_number_of_particles()))
+                        for n, pa in data[0]['arrays'].items()),
+                    particles_final=dict(
+                        (n, int(pa.get_number_of_particles()))
+                        for n, pa in data[-1]['arrays'].items()))
+
+    def _budgets(self, arrays):
+        """Water mass (kg/m) and DO content (mg/m): in, out, stored
+        change and the closure in - out - stored change, at the last
+        budget record (the last output when the run finished)."""
+        h = self._budget_history()
+        first = arrays[0]
+        out = {}
+        if not h:
+            return out
+        last = h[-1]
+        for phase in ('water', 'air'):
+            if phase not in last['mass_in']:
+                continue
+            m0 = float(np.sum(first[phase].get('m')))
+            stored = last['stored'][phase] - m0
+            back = last.get('mass_back', {}).get(phase, 0.0)
+            out[phase] = dict(mass_in=last['mass_in'][phase],
+                              mass_out=last['mass_out'][phase],
+                              mass_back=back, stored_change=stored,
+                              closure=last['mass_in'][phase] -
+                              last['mass_out'][phase] - back - stored,
+                              t=last['t'])
+        w = first['water']
+        if 'C' in w.properties and last.get('do_stored') is not None:
+            do0 = 1e3*float(np.sum(w.get('m')*w.get('C')/w.get('rho')))
+            stored = last['do_stored'] - do0
+            out['do'] = dict(do_in=last['do_in'], do_out=last['do_out'],
+                             stored_change=stored,
+                             source=stored - last['do_in'] + last['do_out'],
+                             units='mg per m of width', t=last['t'])
+        return out
+
+    def _discharges(self, arrays, times, window):
+        """Time-averaged discharge over the crest (box-filtered flux through
+        the vertical section there) and at the outflow (slope of the water
+        mass crossing x_out), against q."""
+        from . import probes
+        x_crest = self.crest_section()
+        qc = [probes.section_discharge(arrays[i], x_crest, 4*self.dp)
+              for i in window]
+        out = dict(q=self.q, x_crest=x_crest,
+                   crest=float(np.mean(qc)) if qc else None)
+        if out['crest'] is not None:
+            out['crest_error'] = out['crest']/self.q - 1.0
+        h = self._budget_history()
+        t0 = times[window[0]]
+        tw = [(r['t'], r['mass_out']['water']) for r in h if r['t'] >= t0]
+        if len(tw) >= 3:
+            t, m = np.array(tw).T
+            out['outflow'] = float(np.polyfit(t, m, 1)[0] /
+                                   self.scheme.rho0_water)
+            out['outflow_error'] = out['outflow']/self.q - 1.0
+        return out
+
+    def crest_section(self):
+        """x of the section where the discharge over the crest is measured."""
+        return 0.0
+
+    def plot_snapshot(self, arrays, t):
+        """Particles of the last output coloured by phase, and the water
+        by DO: snapshot.png."""
+        import matplotlib
+        matplotlib.use('Agg')
+        from matplotlib import pyplot as plt
+        has_do = 'C' in arrays['water'].properties
+        fig, axes = plt.subplots(1 + has_do, 1, figsize=(10, 5*(1 + has_do)),
+                                 squeeze=False)
+        size = 0.5
+        ax = axes[0, 0]
+        for name, colour in (('wall', 'k'), ('air', '#9ecae1'),
+                             ('water', '#08519c'), ('inlet', '#74c476'),
+                             ('air_inlet', '#c7e9c0'), ('outlet', '#fd8d3c'),
+                             ('air_outlet', '#fdd0a2')):
+            pa = arrays.get(name)
+            if pa is not None and pa.get_number_of_particles():
+                ax.scatter(pa.get('x'), pa.get('y'), s=size, c=colour,
+                           label=name, linewidths=0)
+        ax.set_aspect('equal')
+        ax.set_title('%s, t = %.3f s: phases' % (self.case, t))
+        ax.legend(markerscale=8, fontsize=7, loc='upper right')
+        if has_do:
+            ax = axes[1, 0]
+            wall = arrays['wall']
+            ax.scatter(wall.get('x'), wall.get('y'), s=size, c='k',
+                       linewidths=0)
+            w = arrays['water']
+            sc = ax.scatter(w.get('x'), w.get('y'), s=size, c=w.get('C'),
+                            cmap='viridis', vmin=self.Cu,
+                            vmax=self.scheme.Cs, linewidths=0)
+            fig.colorbar(sc, ax=ax, label='DO (mg/L)')
+            ax.set_aspect('equal')
+            ax.set_title('DO in the water')
+        fig.tight_layout()
+        fig.savefig(os.path.join(self.output_dir, 'snapshot.png'), dpi=130)
+        plt.close(fig)
+
+
+def _jsonable(obj):
+    """NumPy scalars and arrays as plain Python, NaN as None."""
+    if isinstance(obj, dict):
+        return dict((k, _jsonable(v)) for k, v in obj.items())
+    if isinstance(obj, (list, tuple)):
+        return [_jsonable(v) for v in obj]
+    if isinstance(obj, np.ndarray):
+        return _jsonable(obj.tolist())
+    if isinstance(obj, (np.floating, float)):
+        v = float(obj)
+        return v if np.isfinite(v) else None
+    if isinstance(obj, (np.integer,)):
+        return int(obj)
+    if isinstance(obj, np.bool_):
+        return bool(obj)
+    return obj

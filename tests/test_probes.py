@@ -1,0 +1,109 @@
+"""The probes of the spillway scenes against analytic values and PySPH."""
+import numpy as np
+import pytest
+from pysph.base.kernels import WendlandQuintic
+
+from sphreaer_pysph import probes
+from sphreaer_pysph.particles import lattice, make_phase
+
+
+def test_kernel_matches_pysph_and_integrates_to_one():
+    h = 0.01
+    k = WendlandQuintic(dim=2)
+    r = np.linspace(0.0, 2.5*h, 37)
+    ours = probes.wendland_quintic(r, h)
+    theirs = [k.kernel([ri, 0.0, 0.0], ri, h) for ri in r]
+    assert np.allclose(ours, theirs, rtol=1e-12, atol=0)
+    x, y = np.meshgrid(np.linspace(-2*h, 2*h, 801),
+                       np.linspace(-2*h, 2*h, 801))
+    integral = probes.wendland_quintic(np.hypot(x, y), h).sum() * \
+        (4*h/800)**2
+    assert integral == pytest.approx(1.0, rel=1e-4)
+
+
+def _two_layers(dp=0.01):
+    """Water below y = 0.1 with C = 2 + 30 x, air above up to 0.2, and a
+    uniform water velocity (1.5, -0.2)."""
+    xw, yw = lattice(0.0, 0.4, 0.0, 0.1, dp)
+    xa, ya = lattice(0.0, 0.4, 0.1, 0.2, dp)
+    water = make_phase('water', xw, yw, rho=1000.0, dp=dp, hdx=1.225,
+                       u=1.5, v=-0.2)
+    water.add_property('C')
+    water.C[:] = 2.0 + 30.0*xw
+    air = make_phase('air', xa, ya, rho=1.09, dp=dp, hdx=1.225)
+    return dict(water=water, air=air)
+
+
+def test_sample_inside_water_and_at_the_interface():
+    arrays = _two_layers()
+    px = np.array([0.2, 0.123, 0.2, 0.2])
+    py = np.array([0.05, 0.04, 0.1, 0.17])
+    s = probes.sample(arrays, px, py)
+    # deep in the water: phi = 1, C linear reproduced (symmetric lattice),
+    # the velocity exact (Shepard reproduces constants)
+    assert s['phi'][:2] == pytest.approx(1.0, abs=1e-12)
+    assert s['C'][:2] == pytest.approx(2.0 + 30.0*px[:2], rel=1e-3)
+    assert s['u'][:2] == pytest.approx(1.5, rel=1e-12)
+    assert s['v'][:2] == pytest.approx(-0.2, rel=1e-12)
+    assert list(s['in_water']) == [True, True, True, False]
+    # on the interface the water fraction is one half (equal volumes)
+    assert s['phi'][2] == pytest.approx(0.5, abs=1e-9)
+    # in the air, no water within 2h: no DO value
+    assert s['phi'][3] == 0.0 and np.isnan(s['C'][3])
+
+
+def test_section_discharge_of_a_uniform_flow():
+    arrays = _two_layers()
+    q = probes.section_discharge(arrays, x_section=0.2, width=0.04)
+    assert q == pytest.approx(1.5*0.1, rel=1e-12)
+
+
+def test_clear_water_depth_and_inception():
+    y = np.linspace(0.0, 0.1, 1001)
+    clear = np.where(y < 0.04, 0.0, 1.0)
+    y90, d = probes.clear_water_depth(y, clear)
+    assert y90 == pytest.approx(0.04, abs=2e-4)
+    assert d == pytest.approx(0.04, abs=2e-4)
+    # aerated: uniform 20 % air up to 0.05 m
+    aerated = np.where(y < 0.05, 0.2, 1.0)
+    y90, d = probes.clear_water_depth(y, aerated)
+    assert d == pytest.approx(0.8*0.05, abs=3e-4)
+    assert probes.inception_step([1, 2, 3, 4], y,
+                                 [clear, clear, aerated, aerated]) == 3
+    assert probes.inception_step([1, 2], y, [clear, clear]) is None
+
+
+def test_oxygen_numbers():
+    # APHA Standard Methods table: 14.62 mg/L at 0 C, 9.09 at 20 C
+    assert probes.saturation_do(0.0) == pytest.approx(14.62, abs=0.01)
+    assert probes.saturation_do(20.0) == pytest.approx(9.09, abs=0.01)
+    T = probes.water_temperature(10.48)
+    assert 12.0 < T < 14.0
+    assert probes.saturation_do(T) == pytest.approx(10.48, rel=1e-9)
+    Cs, Cu = 10.48, 1.29
+    Cd = 5.31
+    r = probes.deficit_ratio(Cs, Cu, Cd)
+    assert r == pytest.approx(1.778, abs=1e-3)      # Table 5: 1.78
+    E = probes.transfer_efficiency(Cs, Cu, Cd)
+    assert E == pytest.approx(1.0 - 1.0/r, rel=1e-12)
+    assert probes.efficiency_at_20C(E, 20.0) == pytest.approx(E, rel=1e-12)
+    # colder water transfers less: E20 > E below 20 C
+    assert probes.efficiency_at_20C(E, T) > E
+
+
+def test_table4_error_definition_reproduces_the_papers_number():
+    """The paper's own SPH column of Table 4 against its experiment gives
+    the 8.8 % it quotes: the error is the mean |relative| error."""
+    err = probes.table4_errors(probes.TABLE4_PAPER_SPH)
+    assert err['mean_abs'] == pytest.approx(0.088, abs=5e-4)
+
+
+def test_averaging_window_and_masked_mean():
+    t = np.linspace(0.0, 1.0, 11)
+    assert list(probes.averaging_window(t)) == [6, 7, 8, 9, 10]
+    assert list(probes.averaging_window(t, 0.85)) == [9, 10]
+    values = np.array([[1.0, 5.0], [3.0, 7.0]])
+    mask = np.array([[True, False], [True, False]])
+    mean, frac = probes.masked_mean(values, mask)
+    assert mean[0] == 2.0 and np.isnan(mean[1])
+    assert list(frac) == [1.0, 0.0]

@@ -1,0 +1,119 @@
+"""The spillway scenes end to end: bad input refused before compiling, a
+short run of each scene writes results.json and plots, ``sphreaer report``
+rebuilds them, the open boundaries keep the budgets."""
+import json
+import os
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+from pysph.solver.utils import get_files, load
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+ROOT = os.path.dirname(HERE)
+
+
+def sphreaer(*args, timeout=900):
+    env = dict(os.environ, OMP_WAIT_POLICY='passive')
+    return subprocess.run([sys.executable, '-m', 'sphreaer_pysph.cli'] +
+                          [str(a) for a in args], capture_output=True,
+                          text=True, timeout=timeout, env=env)
+
+
+@pytest.mark.parametrize('name, args, word', [
+    ('cheng_spillway', ['--q', '0'], '--q'),
+    ('cheng_spillway', ['--q', '-0.01'], '--q'),
+    ('cheng_spillway', ['--dp', '0.01'], 'too coarse'),
+    ('cheng_spillway', ['--dp', '-1'], '--dp'),
+    ('cheng_spillway', ['--air-band', '0.01'], '--air-band'),
+    ('cheng_spillway', ['--tank-depth', '0.05'], '--tank-depth'),
+    ('cheng_spillway', ['--output-interval', '0'], '--output-interval'),
+    ('chanson_chute', ['--dp', '0.02'], 'too coarse'),
+    ('chanson_chute', ['--tank-depth', '0.1'], '--tank-depth'),
+    ('cheng_spillway', ['--c0-air', '-3'], 'c0_air'),
+])
+def test_bad_input_one_line_before_compiling(tmp_path, name, args, word):
+    out = tmp_path/'out'
+    proc = sphreaer('run', name, '-d', out, *args, timeout=120)
+    assert proc.returncode == 2, proc.stderr
+    lines = [l for l in proc.stderr.strip().splitlines() if l]
+    assert len(lines) == 1 and word in lines[0], proc.stderr
+    assert not list(out.glob('*.hdf5'))
+
+
+def test_unwritable_output_folder(tmp_path):
+    blocker = tmp_path/'file'
+    blocker.write_text('not a folder')
+    proc = sphreaer('run', 'cheng_spillway', '-d', blocker/'out',
+                    timeout=120)
+    assert proc.returncode == 2, proc.stderr
+    assert 'output folder' in proc.stderr.strip().splitlines()[-1]
+
+
+def _check_budgets(results, tol=1e-9):
+    for phase in ('water', 'air'):
+        b = results['budgets'][phase]
+        # the warm-started water reaches the outflow at once
+        assert b['mass_in'] + b['mass_out'] > 0
+        assert abs(b['closure']) <= tol
+
+
+@pytest.fixture(scope='module')
+def cheng_run(tmp_path_factory):
+    out = tmp_path_factory.mktemp('cheng')
+    proc = sphreaer('run', 'cheng_spillway', '--dp', '0.006', '--tf',
+                    '0.003', '--output-interval', '0.001', '-q', '-d', out)
+    assert proc.returncode == 0, proc.stderr[-3000:]
+    return out
+
+
+def test_cheng_short_run_writes_results(cheng_run):
+    res = json.loads((cheng_run/'results.json').read_text())
+    assert res['case'] == 'cheng'
+    assert res['parameters']['dp'] == 0.006
+    assert res['parameters']['water_continuity'] == 'all'
+    assert res['parameters']['warm_start'] is True
+    assert res['steps'] > 100 and res['particle_steps'] > 1e5
+    assert res['wall_time'] > 0
+    assert [p['number'] for p in res['points']] == list(range(1, 8))
+    for p in res['points']:
+        assert set(p) >= {'x', 'y', 'do', 'wet_fraction'}
+    _check_budgets(res)
+    assert res['discharge']['q'] == 0.0168
+    for png in ('snapshot.png', 'do_profile.png'):
+        assert (cheng_run/png).stat().st_size > 1000
+
+
+def test_cheng_do_bounded_and_phases_kept(cheng_run):
+    files = get_files(str(cheng_run))
+    last = load(files[-1])['arrays']
+    C = last['water'].get('C')
+    assert np.all(C >= 1.29 - 1e-9) and np.all(C <= 10.48 + 1e-9)
+    # the air carries no DO property: only the water and its buffers do
+    assert 'C' not in last['air'].properties
+    assert 'C' in last['inlet'].properties
+
+
+def test_report_rebuilds_results(cheng_run):
+    before = json.loads((cheng_run/'results.json').read_text())
+    (cheng_run/'results.json').unlink()
+    proc = sphreaer('report', cheng_run, timeout=300)
+    assert proc.returncode == 0, proc.stderr
+    after = json.loads((cheng_run/'results.json').read_text())
+    for key in ('points', 'budgets', 'discharge', 'steps'):
+        assert after[key] == before[key]
+
+
+def test_chanson_short_run_hydrodynamics_only(tmp_path):
+    proc = sphreaer('run', 'chanson_chute', '--tf', '0.004',
+                    '--output-interval', '0.002', '-q', '-d', tmp_path)
+    assert proc.returncode == 0, proc.stderr[-3000:]
+    res = json.loads((tmp_path/'results.json').read_text())
+    assert res['case'] == 'chanson'
+    assert res['parameters']['oxygen'] is False
+    assert set(res['velocity_profiles']) == {'3', '4', '5', '6', '7', '8'}
+    _check_budgets(res)
+    last = load(get_files(str(tmp_path))[-1])['arrays']
+    assert 'C' not in last['water'].properties
+    assert (tmp_path/'velocity_profiles.png').exists()
