@@ -63,7 +63,7 @@ def _check_budgets(results, tol=1e-9):
 def cheng_run(tmp_path_factory):
     out = tmp_path_factory.mktemp('cheng')
     proc = sphreaer('run', 'cheng_spillway', '--dp', '0.006', '--tf',
-                    '0.003', '--output-interval', '0.001', '-q', '-d', out)
+                    '0.006', '--output-interval', '0.002', '-q', '-d', out)
     assert proc.returncode == 0, proc.stderr[-3000:]
     return out
 
@@ -86,10 +86,21 @@ def test_cheng_short_run_writes_results(cheng_run):
 
 
 def test_cheng_do_bounded_and_phases_kept(cheng_run):
+    """DO is carried as a content (m C/rho moves with the particles; the
+    integrator rescales C with the density ratio), and mixed by diffusion
+    and exchange with a maximum principle in C. So C stays within
+    [Cu, Cs] up to the density ratios of the weakly compressible water:
+    Cu rho_min(t)/rho_max(0) <= C <= Cs rho_max(t)/rho_min(0)."""
     files = get_files(str(cheng_run))
+    # copies: a ParticleArray's arrays die with it
+    first = load(files[0])['arrays']['water'].get('rho').copy()
     last = load(files[-1])['arrays']
-    C = last['water'].get('C')
-    assert np.all(C >= 1.29 - 1e-9) and np.all(C <= 10.48 + 1e-9)
+    w = last['water']
+    C, rho = w.get('C'), w.get('rho')
+    assert np.all(C >= 1.29*rho.min()/first.max()*(1 - 1e-12))
+    assert np.all(C <= 10.48*rho.max()/first.min()*(1 + 1e-12))
+    # a real bound: the density changes are small
+    assert rho.min()/first.max() > 0.98
     # the air carries no DO property: only the water and its buffers do
     assert 'C' not in last['air'].properties
     assert 'C' in last['inlet'].properties
