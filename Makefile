@@ -3,6 +3,7 @@
 #                after the Debian packages it needs (make system)
 #   make test    the default test selection (not slow, not validation)
 #   make demo    the demonstration scene
+#   make cheng   the main job: Cheng's spillway, coarse (docs/scenes.md)
 #   make clean   remove outputs and test caches (keeps .venv)
 # PYTHON picks the interpreter the virtualenv is made from.
 
@@ -19,7 +20,7 @@ PACKAGES := "numpy>=2,<2.4" cython pysph==1.0b2 cyarray compyle h5py \
 SYSTEM_PACKAGES := build-essential libopenmpi-dev openmpi-bin \
                    pocl-opencl-icd ocl-icd-opencl-dev clinfo
 
-.PHONY: venv system test demo clean
+.PHONY: venv system test demo cheng clean
 
 # Installs the Debian packages when one is missing and we are root (as on a
 # fresh machine of this kind); otherwise says what to install.
@@ -54,6 +55,13 @@ DEMO_ARGS ?=
 demo: $(STAMP)
 	OMP_WAIT_POLICY=$${OMP_WAIT_POLICY:-passive} \
 	$(PY) examples/hydrostatic_tank.py --openmp -d outputs/hydrostatic_tank $(DEMO_ARGS)
+
+# The main job: Cheng's spillway at a coarse resolution (docs/scenes.md);
+# prints DO at the points beside Table 4 and names the plots.
+CHENG_ARGS ?= --dp 0.006 --tf 0.15
+cheng: $(STAMP)
+	OMP_WAIT_POLICY=$${OMP_WAIT_POLICY:-passive} \
+	$(VENV)/bin/sphreaer run cheng_spillway --openmp -d outputs/cheng_spillway $(CHENG_ARGS)
 
 clean:
 	rm -rf outputs .pytest_cache

@@ -101,7 +101,34 @@ class ChengScene(SpillwayScene):
         plt.close(fig)
 
 
+def summary(results):
+    """DO at the points beside Table 4, as printed at the end of a run."""
+    lines = ['DO (mg/L), t = %.3f-%.3f s (%d outputs)' % (
+        results['averaging']['t_from'], results['averaging']['t_to'],
+        results['averaging']['samples']),
+        'point  this run  experiment  Wan et al. SPH   (Table 4)']
+    for p in results['points']:
+        k = p['number']
+        ref = ('%10.2f  %14.2f' % (probes.TABLE4_EXPERIMENT[k - 2],
+                                   probes.TABLE4_PAPER_SPH[k - 2])
+               if k >= 2 else '%10s  %14s' % ('Cu = 1.29', ''))
+        do = '%8s' % 'dry' if p['do'] is None else '%8.2f' % p['do']
+        lines.append('%5d  %s  %s' % (k, do, ref))
+    if results.get('r_double_prime') is not None:
+        lines.append("r'' = %.2f (Table 5: experiment %.2f, paper %.2f)" % (
+            results['r_double_prime'], probes.TABLE5_EXPERIMENT,
+            probes.TABLE5_PAPER_SPH))
+    if results.get('table4'):
+        lines.append('mean |error| against the experiment: %.1f %% '
+                     '(paper: 8.8 %%)' % (100*results['table4']['mean_abs']))
+    return '\n'.join(lines)
+
+
 if __name__ == '__main__':
     app = ChengScene()
     app.run()
-    app.post_process(app.info_filename)
+    res = app.post_process(app.info_filename)
+    if res is not None and app.rank == 0:
+        print(summary(res))
+        print('plots: %s' % ', '.join(os.path.join(app.output_dir, f) for f
+                                      in ('do_profile.png', 'snapshot.png')))

@@ -46,10 +46,11 @@ from .inflow import FlowBoundaries
 from .particles import hydrostatic_water_density, make_phase
 from .scheme import ReaerationScheme
 
-#: particles of the critical depth dc = (q^2/g)^(1/3) at the coarsest dp:
-#: the clear-water depth on a steep chute is about 0.35 dc (shared notes),
-#: so this keeps at least ~2 particles across the thinnest flow.
-MIN_PARTICLES_PER_DC = 5.0
+#: particles across the critical depth dc = (q^2/g)^(1/3) at the coarsest
+#: dp: 3.5 admits the study's coarsest Cheng resolution, dp = 0.008
+#: (dc = 0.0307 m); the clear-water depth on the chute, about 0.35 dc, then
+#: has a bare 1.3 particles, so coarser makes no sense.
+MIN_PARTICLES_PER_DC = 3.5
 
 BUDGET_FILE = 'flow_budget.json'
 
@@ -423,6 +424,8 @@ class SpillwayScene(Application):
         its output files and ``flow_budget.json`` (docs/results.md)."""
         from pysph.solver.utils import load
         from . import probes
+        if self.rank > 0:       # rank 0 writes the (gathered) output files
+            return None
         self.read_info(info_fname)
         if len(self.output_files) == 0:
             return None

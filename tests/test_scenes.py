@@ -29,7 +29,7 @@ def sphreaer(*args, timeout=900):
     ('cheng_spillway', ['--air-band', '0.01'], '--air-band'),
     ('cheng_spillway', ['--tank-depth', '0.05'], '--tank-depth'),
     ('cheng_spillway', ['--output-interval', '0'], '--output-interval'),
-    ('chanson_chute', ['--dp', '0.02'], 'too coarse'),
+    ('chanson_chute', ['--dp', '0.03'], 'too coarse'),
     ('chanson_chute', ['--tank-depth', '0.1'], '--tank-depth'),
     ('cheng_spillway', ['--c0-air', '-3'], 'c0_air'),
 ])

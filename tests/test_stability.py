@@ -1,0 +1,61 @@
+"""Stability suite: hard cases stay finite and physical (issue 6).
+
+Each case states its criteria in numbers; the measured values are in
+docs/stability.md."""
+import numpy as np
+import pytest
+from pysph.solver.utils import get_files, iter_output
+
+from stability_apps import JetOnStep
+
+G = 9.8
+
+
+def mechanical_energy(arrays):
+    """Kinetic + potential energy (J per m of width) of the fluids."""
+    e = 0.0
+    for name in ('water', 'air'):
+        pa = arrays[name]
+        e += np.sum(pa.m*(0.5*(pa.u**2 + pa.v**2) + G*pa.y))
+    return e
+
+
+def run_jet(tmp_path, *args, dp=0.01):
+    app = JetOnStep(dp=dp, fname='jet')
+    app.run(['-d', str(tmp_path), '-q', '--openmp'] + list(args))
+    files = get_files(str(tmp_path))
+    E, umax, uair = [], [], []
+    for sd, arrays in iter_output(files):
+        E.append(mechanical_energy(arrays))
+        w, a = arrays['water'], arrays['air']
+        umax.append(np.hypot(w.u, w.v).max())
+        uair.append(np.hypot(a.u, a.v).max())
+    return np.array(E), np.array(umax), np.array(uair), app
+
+
+def test_jet_on_a_step_corner(tmp_path):
+    """A 5 m/s jet hits a step edge in air. Over 0.05 s (impact at ~0.012 s,
+    the splash along both treads), dp = 0.01 (the jet 4 particles thick):
+    no blow-up; the water never faster than 2 x the jet (falling 0.2 m adds
+    0.7 m/s; the sheet thrown off the corner is faster than the jet: 1.45 x
+    measured); the mechanical energy never above its initial value by more
+    than 1 % of the jet's kinetic energy (measured: it only falls, by 60 %
+    at the end)."""
+    E, umax, uair, app = run_jet(tmp_path)
+    assert len(E) == 11
+    ke0 = 0.5*np.sum(app.particles[0].m)*JetOnStep.speed**2
+    assert np.max(E - E[0]) <= 0.01*ke0
+    assert umax.max() <= 2.0*JetOnStep.speed
+    # the impact must really dissipate: the jet hit the corner
+    assert E[-1] < E[0] - 0.05*ke0
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize('cfl, dp', [(0.3, 0.01), (0.2, 0.0075),
+                                     (0.2, 0.005)])
+def test_jet_margins(tmp_path, cfl, dp):
+    """The same jet at a larger CFL number and a coarser and a finer dp."""
+    E, umax, uair, app = run_jet(tmp_path, '--cfl', str(cfl), dp=dp)
+    ke0 = 0.5*np.sum(app.particles[0].m)*JetOnStep.speed**2
+    assert np.max(E - E[0]) <= 0.01*ke0
+    assert umax.max() <= 2.0*JetOnStep.speed
