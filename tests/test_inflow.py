@@ -26,3 +26,47 @@ def test_channel_discharge(tmp_path):
     assert q_out == pytest.approx(q, rel=0.05)
     # DO enters with the inflow's C and leaves with the outflow.
     assert flow.do_in > 0 and flow.do_out > 0
+
+
+class _Solver:
+    t, dt = 0.0, 1e-3
+
+
+def test_outlet_buffer_and_backflow_bookkeeping():
+    """Without a simulation: a water particle past x_out moves into the
+    outlet buffer with its horizontal velocity and v = 0, an outlet particle
+    past x_out + outlet_length is removed, a buffer particle past x_in
+    joins the water, an air particle gone back upstream of the buffers
+    leaves; every crossing is counted in the budget."""
+    from pysph.base.utils import get_particle_array
+    from sphreaer_pysph.inflow import FlowBoundaries
+
+    def pa(name, x, m, **kw):
+        x = np.asarray(x, dtype=float)
+        return get_particle_array(name=name, x=x, y=np.zeros_like(x),
+                                  m=np.full(x.size, m), rho=np.full(x.size, m),
+                                  **kw)
+    water = pa('water', [0.5, 1.05, 1.2], 1.0, u=[1.0, 2.0, 3.0],
+               v=[0.0, -1.0, -2.0])
+    inlet = pa('inlet', [-0.01, 0.001], 1.0, u=[0.5, 0.5])
+    outlet = pa('outlet', [1.25], 1.0, u=[1.0])
+    air = pa('air', [-0.5, 0.3], 0.01)
+    air_inlet = pa('air_inlet', [-0.02], 0.01)
+    arrays = [water, inlet, outlet, air, air_inlet]
+    flow = FlowBoundaries(arrays, inflow={'inlet': 'water',
+                                          'air_inlet': 'air'},
+                          x_in=0.0, buffer_length=0.04, x_out=1.0,
+                          outflow={'water': 'outlet', 'air': None},
+                          outlet_length=0.2)
+    flow.post_step(_Solver())
+    assert sorted(water.x) == [0.001, 0.5]
+    assert sorted(inlet.x) == pytest.approx([-0.039, -0.01])
+    assert sorted(outlet.x) == [1.05, 1.2]          # 1.25 > 1.2 removed
+    order = np.argsort(outlet.x)
+    assert list(outlet.u[order]) == [2.0, 3.0]
+    assert list(outlet.v) == [0.0, 0.0]
+    assert list(air.x) == [0.3]                     # -0.5 < -0.04 left
+    b = flow.budget()
+    assert b['mass_in'] == {'water': 1.0, 'air': 0.0}
+    assert b['mass_out'] == {'water': 2.0, 'air': 0.0}
+    assert b['mass_back'] == {'water': 0.0, 'air': 0.01}
