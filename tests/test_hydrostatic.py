@@ -60,3 +60,25 @@ def test_single_phase_form_fails_the_tank(tmp_path):
         return
     history = tank_history(app, files)
     assert max(h['air'] for h in history) > 5.0
+
+
+@pytest.mark.slow
+def test_two_phase_tank_held_two_seconds(tmp_path):
+    """Issue 6's long tank: 2 s at rest (dp = 0.01 m), with the bounds of
+    the 0.5 s test over the whole run after the start-up (water below
+    0.06 m/s, air below 0.5 m/s after 0.25 s), the surface within dp/2 of
+    its start and no air particle below the surface at any output
+    (measured values: docs/stability.md)."""
+    app, files = run_tank(tmp_path, '--tf-tank', '2.0', '--pfreq', '1000')
+    history = tank_history(app, files)
+    assert history[-1]['t'] == pytest.approx(2.0)
+    assert max(h['water'] for h in history) < 0.06
+    assert max(h['air'] for h in history if h['t'] > 0.25) < 0.5
+    surface0 = history[0]['surface']
+    for h in history:
+        assert abs(h['surface'] - surface0) < 0.5*app.dp
+        assert h['lowest_air'] > surface0
+    print('max water %.4f, max air after 0.25 s %.4f, surface drift %.3f dp'
+          % (max(h['water'] for h in history),
+             max(h['air'] for h in history if h['t'] > 0.25),
+             max(abs(h['surface'] - surface0) for h in history)/app.dp))
