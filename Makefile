@@ -1,6 +1,9 @@
 # sphreaer_pysph: `make test` and `make demo` build the virtualenv first.
 #   make venv    .venv with PySPH 1.0b2 (built from source; ~5 min, once),
 #                after the Debian packages it needs (make system)
+#   make parallel  PySPH's MPI engine in .venv: Debian's Zoltan, pyzoltan
+#                1.1.1, PySPH rebuilt with Zoltan (~5 min, once; a no-op
+#                when pysph.parallel imports; scripts/install_parallel.sh)
 #   make test    the default test selection (not slow, not validation)
 #   make demo    the demonstration scene
 #   make clean   remove outputs and test caches (keeps .venv)
@@ -19,7 +22,7 @@ PACKAGES := "numpy>=2,<2.4" cython pysph==1.0b2 cyarray compyle h5py \
 SYSTEM_PACKAGES := build-essential libopenmpi-dev openmpi-bin \
                    pocl-opencl-icd ocl-icd-opencl-dev clinfo
 
-.PHONY: venv system test demo clean
+.PHONY: venv system parallel test demo clean
 
 # Installs the Debian packages when one is missing and we are root (as on a
 # fresh machine of this kind); otherwise says what to install.
@@ -44,6 +47,11 @@ $(STAMP): setup.py Makefile | system
 	$(PIP) install --no-deps --no-build-isolation -e .
 	$(PY) -c "import pysph, numpy, sphreaer_pysph; print('pysph', pysph.__version__, 'numpy', numpy.__version__)"
 	touch $@
+
+# MPI: apt-installs libtrilinos-zoltan-dev (as root) when missing, then
+# builds pyzoltan and rebuilds PySPH in .venv; checks the import first.
+parallel: $(STAMP)
+	scripts/install_parallel.sh $(VENV)
 
 test: $(STAMP)
 	OMP_WAIT_POLICY=$${OMP_WAIT_POLICY:-passive} $(PY) -m pytest -q tests
