@@ -16,7 +16,10 @@ spillway scenes need, written so that every operation is local to a rank:
 
 Both act after each step (:class:`FlowBoundaries`, a PySPH ``Tool``), on the
 particles each rank owns; PySPH's parallel manager then redistributes. The
-tool keeps the mass and DO that came in and went out, for the budgets.
+tool keeps the mass and DO that came in and went out, for the budgets. Under
+MPI these counters are each rank's own: :meth:`FlowBoundaries.totals` and
+:meth:`FlowBoundaries.discharge` sum them over the ranks (collective calls:
+every rank must make them).
 """
 import numpy as np
 from pysph.solver.tools import Tool
@@ -66,10 +69,14 @@ class FlowBoundaries(Tool):
         self.do_in = 0.0
         self.do_out = 0.0
         self.count_in = 0
-        #: (t, mass in, mass out of all outflow arrays) after each step.
+        #: (t, mass in, mass out of all outflow arrays) after each step, of
+        #: this rank's particles.
         self.history = []
+        #: The solver's MPI communicator (None in a serial run).
+        self.comm = None
 
     def post_step(self, solver):
+        self.comm = solver.comm
         self._feed()
         if self.x_out is not None:
             self._drain()
@@ -80,14 +87,39 @@ class FlowBoundaries(Tool):
         """Mean inflow and outflow discharges (m^2/s) between two times: the
         slopes of least-squares lines through the recorded mass crossings
         (particles cross one at a time, so a difference of two samples
-        would be off by up to a column of particles)."""
+        would be off by up to a column of particles). Under MPI, the
+        crossings of all ranks (collective)."""
         h = np.array(self.history)
+        if self._ranks() > 1 and len(h):
+            # Every rank records one row per step: the rows line up.
+            h[:, 1:] = self.comm.allreduce(h[:, 1:])
         if t_end is None:
             t_end = h[-1, 0]
         window = (h[:, 0] >= t_start) & (h[:, 0] <= t_end)
         t = h[window, 0]
         return (np.polyfit(t, h[window, 1], 1)[0]/rho,
                 np.polyfit(t, h[window, 2], 1)[0]/rho)
+
+    def totals(self):
+        """{'mass_in', 'mass_out' (per outflow array), 'do_in', 'do_out',
+        'count_in'} summed over all ranks (collective under MPI; in a serial
+        run the counters themselves)."""
+        local = dict(mass_in=self.mass_in, mass_out=dict(self.mass_out),
+                     do_in=self.do_in, do_out=self.do_out,
+                     count_in=self.count_in)
+        if self._ranks() <= 1:
+            return local
+        total = {}
+        for key, value in local.items():
+            if isinstance(value, dict):
+                total[key] = dict((n, self.comm.allreduce(v))
+                                  for n, v in sorted(value.items()))
+            else:
+                total[key] = self.comm.allreduce(value)
+        return total
+
+    def _ranks(self):
+        return 1 if self.comm is None else self.comm.Get_size()
 
     def _feed(self):
         inlet = self.inlet

@@ -52,6 +52,26 @@ class VerletIntegrator(Integrator):
         self.do_post_stage(dt, 1)
         self.compute_accelerations()
 
+    def compute_h_minimum(self):
+        """The smallest h, for the adaptive time step, over the arrays that
+        hold particles. PySPH 1.0b2's version also reads the cached minimum
+        of an *empty* array, which is 0: then hmin = 0, the rank's
+        ``compute_time_step`` gives up (None) and under MPI that rank's
+        particles no longer limit the global dt (seen: the inflow buffer
+        on one rank only made the 2-rank channel take up to 0.1% longer
+        steps than the serial run, and diverge from it)."""
+        hmin = 1.0
+        for pa in self.acceleration_evals[0].particle_arrays:
+            if pa.get_number_of_particles() == 0:
+                continue
+            if pa.gpu:
+                h = pa.gpu.get_device_array('h')
+            else:
+                h = pa.get_carray('h')
+            if h.minimum < hmin:
+                hmin = h.minimum
+        self.h_minimum = hmin
+
 
 class VerletStep(IntegratorStep):
     """Base of the Verlet steps. Each particle counts its steps in the
