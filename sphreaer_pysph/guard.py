@@ -61,6 +61,14 @@ class BlowUpGuard(Tool):
         if solver.count % self.every != 0:
             return
         cause = self.find_problem(solver)
+        comm = getattr(solver, 'comm', None)
+        if comm is not None and comm.Get_size() > 1:
+            # Each rank checks its own particles; all must stop together
+            # (the last dump and the next step are collective: a rank that
+            # stopped alone would leave the others waiting for ever).
+            found = [(rank, c) for rank, c in enumerate(comm.allgather(cause))
+                     if c is not None]
+            cause = ('on rank %d, %s' % found[0]) if found else None
         if cause is not None:
             self.stop(solver, cause)
 
