@@ -96,6 +96,10 @@ def environment():
     env = dict(os.environ)
     env.setdefault('OMP_WAIT_POLICY', 'passive')
     env.setdefault('OMP_NUM_THREADS', '1')
+    # Open MPI: yield instead of spinning while waiting, so 2 ranks on a
+    # 2-core machine that is also running something else still progress
+    # (other MPIs ignore the variable).
+    env.setdefault('OMPI_MCA_mpi_yield_when_idle', '1')
     if os.geteuid() == 0:
         # Open MPI refuses to start as root without these (CI runs as root).
         env.setdefault('OMPI_ALLOW_RUN_AS_ROOT', '1')
