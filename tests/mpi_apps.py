@@ -7,7 +7,7 @@
 The output file prefix is the scene's name. After the run, rank 0 writes
 ``OUT/budget.json`` with the run's size and, for ``channel``, the water
 budget of the flow boundaries summed over all ranks
-(:meth:`FlowBoundaries.totals`).
+(:meth:`FlowBoundaries.totals`, :meth:`FlowBoundaries.discharge`).
 """
 import json
 import os
@@ -59,6 +59,8 @@ def main(argv):
     if flow is not None:
         # Collective: every rank takes part; only rank 0 writes.
         result.update(flow.totals())
+        # Mean discharges in and out after t = 0.1 s (collective).
+        result['discharge'] = list(flow.discharge(0.1))
         # Per rank: particles fed, and the fewest/most buffer particles
         # owned after a step.
         result['local_count_in'] = gather(app, flow.count_in)

@@ -275,6 +275,11 @@ def test_channel_water_budget_closes_on_ranks(channel):
     assert relative(parallel['mass_in'], serial['mass_in']) < REL
     for name, out in serial['mass_out'].items():
         assert relative(parallel['mass_out'][name], out) < REL
+    # The discharges, from every rank's crossings (FlowBoundaries.discharge).
+    q_in, q_out = serial['discharge']
+    assert q_in > 0 and q_out > 0
+    assert relative(parallel['discharge'][0], q_in) < REL
+    assert relative(parallel['discharge'][1], q_out) < REL
     sd1, a1 = final_state(serial)
     sd2, a2 = final_state(parallel)
     assert relative(float(sd2['t']), float(sd1['t'])) < REL
