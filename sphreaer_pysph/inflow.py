@@ -25,7 +25,9 @@ rarefaction would travel upstream at the speed of sound.
 Both act after each step (:class:`FlowBoundaries`, a PySPH ``Tool``), on the
 particles each rank owns; PySPH's parallel manager then redistributes. The
 tool keeps the mass (and the DO content) of each phase that came in and went
-out, for the budgets.
+out, for the budgets. Under MPI these counters are each rank's own:
+:meth:`FlowBoundaries.budget` and :meth:`FlowBoundaries.discharge` sum them
+over the ranks (collective calls: every rank must make them).
 """
 import numpy as np
 from pysph.solver.tools import Tool
@@ -97,10 +99,14 @@ class FlowBoundaries(Tool):
         self.do_in = 0.0
         self.do_out = 0.0
         self.count_in = 0
-        #: (t, water mass in, water mass out) after each step.
+        #: (t, water mass in, water mass out) after each step, of this
+        #: rank's particles.
         self.history = []
+        #: The solver's MPI communicator (None in a serial run).
+        self.comm = None
 
     def post_step(self, solver):
+        self.comm = solver.comm
         self._feed()
         if self.x_out is not None:
             self._drain()
@@ -112,8 +118,12 @@ class FlowBoundaries(Tool):
         """Mean water inflow and outflow discharges (m^2/s) between two
         times: the slopes of least-squares lines through the recorded mass
         crossings (particles cross one at a time, so a difference of two
-        samples would be off by up to a column of particles)."""
+        samples would be off by up to a column of particles). Under MPI,
+        the crossings of all ranks (collective)."""
         h = np.array(self.history)
+        if self._ranks() > 1 and len(h):
+            # Every rank records one row per step: the rows line up.
+            h[:, 1:] = self.comm.allreduce(h[:, 1:])
         if t_end is None:
             t_end = h[-1, 0]
         window = (h[:, 0] >= t_start) & (h[:, 0] <= t_end)
@@ -123,11 +133,29 @@ class FlowBoundaries(Tool):
 
     def budget(self):
         """Mass (kg per m of width) and DO content (mg per m of width, with
-        C in mg/L = g/m^3: sum m C/rho) that crossed the open boundaries."""
-        return dict(mass_in=dict(self.mass_in), mass_out=dict(self.mass_out),
-                    mass_back=dict(self.mass_back),
-                    do_in=self.do_in*1e3, do_out=self.do_out*1e3,
-                    count_in=self.count_in)
+        C in mg/L = g/m^3: sum m C/rho) that crossed the open boundaries,
+        summed over the ranks under MPI (a collective call: every rank must
+        make it)."""
+        local = dict(mass_in=dict(self.mass_in), mass_out=dict(self.mass_out),
+                     mass_back=dict(self.mass_back),
+                     do_in=self.do_in*1e3, do_out=self.do_out*1e3,
+                     count_in=self.count_in)
+        if self._ranks() <= 1:
+            return local
+        total = {}
+        for key, value in local.items():
+            if isinstance(value, dict):
+                total[key] = dict((n, self.comm.allreduce(v))
+                                  for n, v in sorted(value.items()))
+            else:
+                total[key] = self.comm.allreduce(value)
+        return total
+
+    #: the name used by the MPI tests
+    totals = budget
+
+    def _ranks(self):
+        return 1 if self.comm is None else self.comm.Get_size()
 
     def _do_content(self, pa, idx):
         if pa.name != self.water or 'C' not in pa.properties:
