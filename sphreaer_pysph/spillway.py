@@ -79,20 +79,28 @@ class RunRecord(Tool):
             self.write(solver, solver.t + solver.dt, solver.count + 1)
 
     def write(self, solver, t, step):
+        # collective under MPI: every rank calls it at the same steps
         b = self.flow.budget()
-        stored = dict((pa.name, float(np.sum(pa.m[:pa.get_number_of_particles(
-            real=True)]))) for pa in solver.particles
-            if pa.name in b['mass_in'])
+        comm = getattr(solver, 'comm', None)
+
+        def total(value):
+            if comm is None or comm.Get_size() == 1:
+                return value
+            return comm.allreduce(value)
+
+        stored = dict((pa.name, total(float(np.sum(
+            pa.m[:pa.get_number_of_particles(real=True)]))))
+            for pa in solver.particles if pa.name in b['mass_in'])
         water = [pa for pa in solver.particles if pa.name == self.flow.water]
         if water and 'C' in water[0].properties:
             w = water[0]
             n = w.get_number_of_particles(real=True)
-            do_stored = 1e3*float(np.sum(w.m[:n]*w.C[:n]/w.rho[:n]))
+            do_stored = total(1e3*float(np.sum(w.m[:n]*w.C[:n]/w.rho[:n])))
         else:
             do_stored = None
         self.history.append(dict(
             t=t, step=step, wall_time=time.time() - self.start,
-            particle_steps=self.particle_steps, stored=stored,
+            particle_steps=total(self.particle_steps), stored=stored,
             do_stored=do_stored, **b))
         path = os.path.join(self.app.output_dir, BUDGET_FILE)
         if self.app.rank == 0:
