@@ -60,6 +60,7 @@ class ReaerationScheme(Scheme):
                  water_continuity='all',
                  air_phase=True, oxygen=True, hydrodynamics=True,
                  D_mol=2.0e-9, Cs=10.48, theta=0.2, sigma_t=1.0,
+                 sigma_K=None,
                  nu_water=1.0e-6, turbulent_diffusion=True, cfl=0.2):
         r"""
         Parameters
@@ -118,7 +119,11 @@ class ReaerationScheme(Scheme):
         Cs : float
             saturation DO (mg/L)
         theta, sigma_t : float
-            coefficients of eq. (20)
+            coefficients of eqs. (20) and (14)
+        sigma_K : float or None
+            the sigma_t of eq. (20) if it is not that of eq. (14) (None): the
+            paper calls it "a constant value"; in Banerjee's relation it is
+            the molecular Schmidt number (docs/theory.md, reading 12)
         nu_water : float
             kinematic viscosity of water (m^2/s), in Re of eq. (20)
         turbulent_diffusion : bool
@@ -155,6 +160,7 @@ class ReaerationScheme(Scheme):
         self.Cs = Cs
         self.theta = theta
         self.sigma_t = sigma_t
+        self.sigma_K = sigma_K
         self.nu_water = nu_water
         self.turbulent_diffusion = turbulent_diffusion
         self.cfl = cfl
@@ -191,6 +197,8 @@ class ReaerationScheme(Scheme):
         self.background_pressure = (
             default_p_b if self.p_b is None else self.p_b
         )
+        self.schmidt_K = self.sigma_t if self.sigma_K is None \
+            else self.sigma_K
         self.cohesion = (
             0.5*self.background_pressure/self.rho0_air**2
             if self.alpha_c is None else self.alpha_c
@@ -220,6 +228,8 @@ class ReaerationScheme(Scheme):
             raise InputError('c0_air must be > 0, got %r' % self.c0_air)
         if not self.sigma_t > 0:
             raise InputError('sigma_t must be > 0, got %r' % self.sigma_t)
+        if self.sigma_K is not None and not self.sigma_K > 0:
+            raise InputError('sigma_K must be > 0, got %r' % self.sigma_K)
         if self.water_continuity not in WATER_CONTINUITY:
             raise InputError('water_continuity must be one of %s, got %r' % (
                 WATER_CONTINUITY, self.water_continuity))
@@ -275,13 +285,19 @@ class ReaerationScheme(Scheme):
                            help='Saturation DO concentration (mg/L).')
         group.add_argument('--theta', type=float, default=None,
                            help='Coefficient theta of eq. (20).')
+        group.add_argument('--sigma-K', dest='sigma_K', type=float,
+                           default=None,
+                           help='The sigma_t of eq. (20) (default: the '
+                           'sigma_t of eq. 14, 1.0 as printed; the '
+                           "molecular Schmidt number of O2, nu/D = 500, is "
+                           "Banerjee's).")
         group.set_defaults(cfl=self.cfl)
 
     def consume_user_options(self, options):
         names = ['alpha', 'beta', 'xsph_eps', 'c0_water', 'c0_air', 'p_b',
                  'alpha_c', 'pressure_form', 'water_continuity', 'air_phase',
-                 'oxygen', 'hydrodynamics', 'turbulent_diffusion', 'D_mol', 'Cs',
-                 'theta']
+                 'oxygen', 'hydrodynamics', 'turbulent_diffusion', 'D_mol',
+                 'Cs', 'theta', 'sigma_K']
         data = dict((name, self._smart_getattr(options, name))
                     for name in names)
         if getattr(options, 'cfl', None) is not None:
@@ -410,7 +426,7 @@ class ReaerationScheme(Scheme):
                                     sources=self.waters + self.airs),
                 InterfacialSource(dest=water, sources=self.airs, dp=self.dp,
                                   Cs=self.Cs, theta=self.theta,
-                                  sigma_t=self.sigma_t, alpha=self.alpha,
+                                  sigma_t=self.schmidt_K, alpha=self.alpha,
                                   nu_w=self.nu_water),
             ])
         return eqs

@@ -414,6 +414,7 @@ class SpillwayScene(Application):
                  'xsph_eps', 'pressure_form', 'water_continuity',
                  'air_phase', 'oxygen',
                  'hydrodynamics', 'D_mol', 'Cs', 'theta', 'sigma_t',
+                 'schmidt_K',
                  'turbulent_diffusion', 'cfl']
         p = dict((n, getattr(s, n)) for n in names)
         p.update(q=self.q, air_band=self.air_band,

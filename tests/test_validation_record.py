@@ -1,0 +1,71 @@
+"""The committed run records in docs/validation/: each is a results.json
+that a run of this repository wrote. Checked here without re-running it:
+its derived numbers follow from its probe values (Table 4 errors, r'', E),
+its budgets close, and its command is one the current scene accepts and
+that reproduces the recorded parameters."""
+import glob
+import json
+import os
+import shlex
+
+import numpy as np
+import pytest
+
+from sphreaer_pysph import probes
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+RECORDS = sorted(glob.glob(os.path.join(HERE, '..', 'docs', 'validation',
+                                        '*.json')))
+
+
+def test_there_is_a_record():
+    assert RECORDS, 'no run record in docs/validation/'
+
+
+@pytest.mark.parametrize('path', RECORDS, ids=os.path.basename)
+def test_record_is_consistent(path):
+    with open(path) as f:
+        rec = json.load(f)
+    assert rec['case'] == 'cheng'
+    assert rec['commit'] and rec['command'].startswith('sphreaer run ')
+    do = [p['do'] for p in rec['points']]
+    assert [p['number'] for p in rec['points']] == list(range(1, 8))
+    Cs, Cu = rec['parameters']['Cs'], rec['parameters']['Cu']
+    if all(v is not None for v in do[1:]):
+        err = probes.table4_errors(do[1:])
+        assert err['mean_abs'] == pytest.approx(rec['table4']['mean_abs'],
+                                                rel=1e-12)
+        assert np.allclose(err['relative'], rec['table4']['relative'])
+    if do[-1] is not None:
+        assert probes.deficit_ratio(Cs, Cu, do[-1]) == pytest.approx(
+            rec['r_double_prime'], rel=1e-12)
+    for phase in ('water', 'air'):
+        assert abs(rec['budgets'][phase]['closure']) < 1e-9
+    assert rec['steps'] > 0 and rec['wall_time'] > 0
+
+
+@pytest.mark.parametrize('path', RECORDS, ids=os.path.basename)
+def test_record_command_reproduces_its_parameters(path):
+    """The recorded command, parsed by the current scene, gives the
+    recorded model parameters (the record is re-runnable)."""
+    from sphreaer_pysph.examples.cheng_spillway import ChengScene
+    with open(path) as f:
+        rec = json.load(f)
+    args = shlex.split(rec['command'])[3:]
+    # the output folder of the original run is not needed
+    if '-d' in args:
+        i = args.index('-d')
+        del args[i:i + 2]
+    app = ChengScene()
+    app.args = args
+    app._parse_command_line(force=True)
+    app.scheme.consume_user_options(app.options)
+    app.consume_user_options()
+    app.configure_scheme()
+    now = app.parameters()
+    for key in ('dp', 'c0_water', 'c_air', 'background_pressure', 'alpha',
+                'theta', 'water_continuity', 'pressure_form', 'q',
+                'air_band', 'warm_start', 'Cs', 'Cu'):
+        assert now[key] == pytest.approx(rec['parameters'][key]) \
+            if isinstance(now[key], float) else \
+            now[key] == rec['parameters'][key], key
