@@ -129,3 +129,50 @@ def test_bad_option_rejected_by_configure():
     scheme = make_scheme()
     with pytest.raises(ValueError, match='theta'):
         scheme.configure(theta=-0.5)
+
+
+def _equation(scheme, cls, dest):
+    for group in scheme.get_equations():
+        for eq in group.equations:
+            if type(eq).__name__ == cls and eq.dest == dest:
+                return eq
+    raise LookupError(cls)
+
+
+def test_water_continuity_sources():
+    """'all': the water's density follows every neighbour; 'water-walls':
+    its own phase (with its buffers) and the walls only. The air's always
+    follows everything."""
+    s = ReaerationScheme(water='water', air='air', solids=['wall'], dim=2,
+                         dp=0.01, water_buffers=['inlet'],
+                         air_buffers=['air_inlet'])
+    assert set(_equation(s, 'ContinuityEquation', 'water').sources) == \
+        {'water', 'inlet', 'air', 'air_inlet', 'wall'}
+    s.configure(water_continuity='water-walls')
+    assert set(_equation(s, 'ContinuityEquation', 'water').sources) == \
+        {'water', 'inlet', 'wall'}
+    assert set(_equation(s, 'ContinuityEquation', 'air').sources) == \
+        {'water', 'inlet', 'air', 'air_inlet', 'wall'}
+    # the air buffers are air: cohesion, XSPH and the source see them
+    assert set(_equation(s, 'Cohesion', 'air').sources) == \
+        {'air', 'air_inlet'}
+    assert set(_equation(s, 'InterfacialSource', 'water').sources) == \
+        {'air', 'air_inlet'}
+
+
+def test_sigma_of_eq20():
+    s = make_scheme()
+    assert _equation(s, 'InterfacialSource', 'water').sigma_t == 1.0
+    s.configure(sigma_K=500.0)
+    assert _equation(s, 'InterfacialSource', 'water').sigma_t == 500.0
+    # eq. (14)'s sigma_t is untouched
+    assert _equation(s, 'DODiffusion', 'water').nu_t_coeff == \
+        pytest.approx(0.1/8.0)
+
+
+def test_background_pressure_scales_with_the_air():
+    paper = make_scheme()
+    assert paper.background_pressure == pytest.approx(0.02*paper.B)
+    soft = make_scheme(c0_air=40.0)
+    assert soft.background_pressure == pytest.approx(
+        0.02*1.09*40.0**2/1.4)
