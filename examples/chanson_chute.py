@@ -22,7 +22,7 @@ import numpy as np
 
 from sphreaer_pysph import probes
 from sphreaer_pysph.errors import InputError
-from sphreaer_pysph.geometry import ChansonChute
+from sphreaer_pysph.geometry import ChansonChute, critical_depth
 from sphreaer_pysph.spillway import SpillwayScene
 
 #: steps whose edge profiles the paper shows (Section 4.3)
@@ -50,8 +50,8 @@ class ChansonScene(SpillwayScene):
     def make_geometry(self, dp, q, tank_depth):
         if not (tank_depth is not None and tank_depth > 0):
             raise InputError('--tank-depth must be > 0, got %r' % tank_depth)
-        upstream_head = 1.5*(q*q/9.8)**(1.0/3.0)
-        weir_height = tank_depth - upstream_head
+        # the geometry's default head over the crest, 1.5 dc
+        weir_height = tank_depth - 1.5*critical_depth(q)
         try:
             return ChansonChute(dp=dp, q=q, weir_height=weir_height,
                                 reservoir_length=0.25, back_wall=False)
@@ -65,7 +65,7 @@ class ChansonScene(SpillwayScene):
     def case_results(self, arrays, times, window):
         g = self.geometry
         hc, Uc = g.dc, g.Uc
-        y = np.arange(0.5*self.dp/2, 2.0*hc, self.dp/2)
+        y = np.arange(0.0, 2.0*hc, self.dp/4)
         steps = list(range(1, g.n_steps))
         U, wet, air = [], [], []
         tx, ty = np.cos(np.radians(g.chute_angle)), \
@@ -82,17 +82,23 @@ class ChansonScene(SpillwayScene):
             U.append(mean)
             wet.append(frac)
             air.append(np.mean(Ak, axis=0))
-        inception = probes.inception_step(steps, y, air)
+        # below 4h of clear water the kernel-smoothed surface reaches d/2
+        min_depth = 4.0*self.scheme.h0
+        inception = probes.inception_step(steps, y, air, min_depth=min_depth)
+        depths = [probes.clear_water_depth(y, a) for a in air]
         profiles = dict((str(k), dict(y_over_hc=(y/hc).tolist(),
                                       U_over_Uc=(U[k - 1]/Uc).tolist(),
                                       wet_fraction=wet[k - 1].tolist(),
                                       air_fraction=air[k - 1].tolist()))
                         for k in PROFILE_STEPS if k <= len(steps))
         return dict(hc=hc, Uc=Uc, velocity_profiles=profiles,
+                    clear_water_depth=dict((str(k), dict(Y90=d[0], d=d[1]))
+                                           for k, d in zip(steps, depths)),
                     inception_step=inception,
-                    inception_criterion='first step edge whose '
-                    'time-averaged air fraction at half the clear-water '
-                    'depth is >= 0.05 (probes.inception_step)',
+                    inception_criterion='first step edge with at least '
+                    '%.4f m (4h) of clear water whose time-averaged air '
+                    'fraction at half the clear-water depth is >= 0.05 '
+                    '(probes.inception_step)' % min_depth,
                     paper_inception_step=3)
 
     def case_plots(self, results):

@@ -48,13 +48,10 @@ class BufferStep(IntegratorStep):
         pass
 
 
-#: The name used before outlet buffers existed.
-InletStep = BufferStep
-
-
 class FlowBoundaries(Tool):
     def __init__(self, particles, inflow, x_in, buffer_length, x_out=None,
-                 outflow=None, outlet_length=None, water='water'):
+                 outflow=None, outlet_length=None, water='water',
+                 history_every=1):
         """
         Parameters
         ----------
@@ -75,6 +72,8 @@ class FlowBoundaries(Tool):
             length of the outlet buffers (>= the kernel support, 2h)
         water : str
             the water array (its DO is accounted for, its discharge measured)
+        history_every : int
+            record the crossings for :meth:`discharge` every this many steps
         """
         arrays = dict((pa.name, pa) for pa in particles)
         self.arrays = arrays
@@ -90,6 +89,7 @@ class FlowBoundaries(Tool):
                 raise ValueError('outlet buffers need an outlet_length > 0')
         self.outlet_length = outlet_length
         self.water = water
+        self.history_every = max(int(history_every), 1)
         phases = set(inflow.values()) | set(outflow)
         self.mass_in = dict((n, 0.0) for n in phases)
         self.mass_out = dict((n, 0.0) for n in phases)
@@ -110,9 +110,10 @@ class FlowBoundaries(Tool):
         self._feed()
         if self.x_out is not None:
             self._drain()
-        self.history.append((solver.t + solver.dt,
-                             self.mass_in.get(self.water, 0.0),
-                             self.mass_out.get(self.water, 0.0)))
+        if solver.count % self.history_every == 0:
+            self.history.append((solver.t + solver.dt,
+                                 self.mass_in.get(self.water, 0.0),
+                                 self.mass_out.get(self.water, 0.0)))
 
     def discharge(self, t_start, t_end=None, rho=1000.0):
         """Mean water inflow and outflow discharges (m^2/s) between two
@@ -151,14 +152,13 @@ class FlowBoundaries(Tool):
                 total[key] = self.comm.allreduce(value)
         return total
 
-    #: the name used by the MPI tests
-    totals = budget
-
     def _ranks(self):
         return 1 if self.comm is None else self.comm.Get_size()
 
-    def _do_content(self, pa, idx):
-        if pa.name != self.water or 'C' not in pa.properties:
+    def _do_content(self, pa, idx, phase=None):
+        """DO content sum m C/rho of the particles idx of pa, an array of
+        the water (``phase``, default pa's own name) or nothing."""
+        if (phase or pa.name) != self.water or 'C' not in pa.properties:
             return 0.0
         return float(np.sum(pa.m[idx]*pa.C[idx]/pa.rho[idx]))
 
@@ -181,9 +181,8 @@ class FlowBoundaries(Tool):
             if len(idx) == 0:
                 continue
             self.mass_in[phase.name] += float(np.sum(buf.m[idx]))
-            if phase.name == self.water and 'C' in buf.properties:
-                self.do_in += float(np.sum(buf.m[idx]*buf.C[idx] /
-                                           buf.rho[idx]))
+            if phase.name == self.water:
+                self.do_in += self._do_content(buf, idx, phase.name)
                 self.count_in += len(idx)
             # The copies carry the buffer's verlet_step, which BufferStep
             # never advances from 0: their first step is an Euler step.
@@ -199,10 +198,10 @@ class FlowBoundaries(Tool):
                     self.mass_out[pa.name] += float(np.sum(pa.m[idx]))
                     self.do_out += self._do_content(pa, idx)
                     if outlet is not None:
-                        n0 = outlet.get_number_of_particles()
+                        # on along the floor, not into it (set before the
+                        # copy: under MPI the copies land among ghosts)
+                        pa.v[idx] = 0.0
                         pa.extract_particles(idx, dest_array=outlet)
-                        # on along the floor, not into it
-                        outlet.v[n0:n0 + len(idx)] = 0.0
                     pa.remove_particles(idx)
             if outlet is None:
                 continue

@@ -217,16 +217,17 @@ def clear_water_depth(y, air_fraction):
     return float(y90), float(np.trapezoid(1.0 - cc, yy))
 
 
-def inception_step(steps, y, air_fraction, threshold=0.05):
+def inception_step(steps, y, air_fraction, threshold=0.05, min_depth=0.0):
     """The step of the inception of free-surface aeration: the first step
     (in ``steps`` order) whose time-averaged air fraction at half its
     clear-water depth d/2 (:func:`clear_water_depth`) is >= ``threshold``:
     air has entered the body of the flow, not just the kernel-smoothed free
-    surface (at d/2 the surface is >= 2h away once d >= 4h). None if no
-    step is aerated. ``air_fraction`` has one row per step."""
+    surface (at d/2 the surface is >= 2h away once d >= 4h: pass
+    ``min_depth`` = 4h to skip the steps where that does not hold). None if
+    no step is aerated. ``air_fraction`` has one row per step."""
     for k, c in zip(steps, air_fraction):
         y90, d = clear_water_depth(y, c)
-        if not np.isfinite(d) or d <= 0:
+        if not np.isfinite(d) or d <= 0 or d < min_depth:
             continue
         if np.interp(0.5*d, y, c) >= threshold:
             return int(k)

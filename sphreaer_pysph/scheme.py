@@ -108,9 +108,9 @@ class ReaerationScheme(Scheme):
             neighbour, as printed and in Colagrossi & Landrini) or
             'water-walls' (the water's own phase and the walls). With
             'all' the water's density follows the air's velocity, which
-            couples the phases at the speed c_w sqrt(rho_w/rho_a) (= 13.5
-            c_w, the paper's c_air): a softer air is then unstable at its
-            own CFL step (docs/theory.md). 'water-walls' removes that
+            couples the phases at the speed c_w sqrt(rho_w/rho_a) (= 30
+            c_w): a softer air than the paper's (c_air = 13.5 c_w) is then
+            unstable at its own CFL step (docs/theory.md, reading 19). 'water-walls' removes that
             coupling so that the air's sound speed can be lowered.
         air_phase, oxygen, hydrodynamics : bool
             physics switches

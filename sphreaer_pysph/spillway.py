@@ -207,6 +207,21 @@ class SpillwayScene(Application):
                              % o.output_interval)
         self.dp = o.dp
         self.q = o.q
+        try:
+            self.lid = duct_lid(self.geometry, self.air_band,
+                                x_from=self.geometry.x_start -
+                                self.buffer_length - 3*o.dp)
+        except ValueError as exc:
+            raise InputError('--air-band %g m: %s' % (self.air_band, exc))
+        if o.air_inflow_speed is not None and not o.air_inflow_speed >= 0:
+            raise InputError('--air-inflow-speed must be >= 0, got %r'
+                             % o.air_inflow_speed)
+        self.final_time = o.final_time if o.final_time is not None \
+            else self.default_tf
+        if o.average_from is not None and not \
+                0 <= o.average_from < self.final_time:
+            raise InputError('--average-from must be in [0, tf = %g), got %r'
+                             % (self.final_time, o.average_from))
 
     def make_geometry(self, dp, q, tank_depth):
         """The scene's :class:`geometry.SpillwayGeometry` (no back wall);
@@ -228,7 +243,7 @@ class SpillwayScene(Application):
         tf = self.default_tf
         dt_out = self.options.output_interval
         s.configure_solver(tf=tf, pfreq=10**9, output_at_times=list(
-            np.arange(dt_out, 100.0, dt_out)))
+            np.arange(dt_out, self.final_time + 0.5*dt_out, dt_out)))
 
     # -- particles ------------------------------------------------------------
     @property
@@ -244,12 +259,24 @@ class SpillwayScene(Application):
         return self.geometry.x_end - self.outlet_length
 
     @property
+    def inflow_rows(self):
+        """Rows of the water buffer: the lattice rows (y = (j + 1/2) dp)
+        from dp/2 above the reservoir floor up to the pool level."""
+        g, dp = self.geometry, self.dp
+        j0 = np.ceil((g.reservoir_floor + 0.5*dp)/dp - 0.5 - 1e-9)
+        j1 = np.floor(g.pool_level/dp - 0.5 + 1e-9)
+        return int(j1 - j0 + 1)
+
+    @property
     def inflow_depth(self):
-        g = self.geometry
-        return g.pool_level - g.reservoir_floor
+        """The depth the water buffer carries: its rows times dp (not
+        the pool level less the floor, up to 4 % more at dp = 0.004)."""
+        return self.inflow_rows*self.dp
 
     @property
     def inflow_velocity(self):
+        """U = q / (rows dp): each particle carries rho0 dp^2, so the
+        buffer feeds exactly rho0 q."""
         return self.q/self.inflow_depth
 
     def create_particles(self):
@@ -257,7 +284,7 @@ class SpillwayScene(Application):
         hdx, layers = s.hdx, g.layers
         buf = self.buffer_length
         x0, floor, pool = g.x_start, g.reservoir_floor, g.pool_level
-        self.lid = lid = duct_lid(g, self.air_band, x_from=x0 - buf - 3*dp)
+        lid = self.lid
         U = self.inflow_velocity
 
         # the fluid lattice: that of geometry.fluid_points, origin (x0, 0)
@@ -419,7 +446,8 @@ class SpillwayScene(Application):
         p = dict((n, getattr(s, n)) for n in names)
         p.update(q=self.q, air_band=self.air_band,
                  warm_start=bool(self.options.warm_start),
-                 tank_depth=self.inflow_depth, Cu=self.Cu,
+                 tank_depth=self.options.tank_depth,
+                 inflow_depth=self.inflow_depth, Cu=self.Cu,
                  inflow_velocity=self.inflow_velocity,
                  output_interval=self.options.output_interval,
                  x_in=self.geometry.x_start, x_out=self.x_out,
@@ -441,6 +469,8 @@ class SpillwayScene(Application):
         data = [load(f) for f in self.output_files]
         times = np.array([d['solver_data']['t'] for d in data])
         window = probes.averaging_window(times, self.options.average_from)
+        if len(window) == 0:    # an interrupted run, stopped before it
+            window = np.array([len(times) - 1])
         arrays = [d['arrays'] for d in data]
         results = dict(case=self.case, parameters=self.parameters(),
                        commit=git_commit(), command=self._command(),

@@ -7,7 +7,7 @@
 The output file prefix is the scene's name. After the run, rank 0 writes
 ``OUT/budget.json`` with the run's size and, for ``channel``, the water
 budget of the flow boundaries summed over all ranks
-(:meth:`FlowBoundaries.totals`, :meth:`FlowBoundaries.discharge`).
+(:meth:`FlowBoundaries.budget`, :meth:`FlowBoundaries.discharge`).
 """
 import json
 import os
@@ -58,7 +58,7 @@ def main(argv):
     flow = getattr(app, 'flow', None)
     if flow is not None:
         # Collective: every rank takes part; only rank 0 writes.
-        result.update(flow.totals())
+        result.update(flow.budget())
         # Mean discharges in and out after t = 0.1 s (collective).
         result['discharge'] = list(flow.discharge(0.1))
         # Per rank: particles fed, and the fewest/most buffer particles

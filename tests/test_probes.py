@@ -71,6 +71,9 @@ def test_clear_water_depth_and_inception():
     assert probes.inception_step([1, 2, 3, 4], y,
                                  [clear, clear, aerated, aerated]) == 3
     assert probes.inception_step([1, 2], y, [clear, clear]) is None
+    # a step with less clear water than min_depth is not judged
+    assert probes.inception_step([3, 4], y, [aerated, aerated],
+                                 min_depth=0.045) is None
 
 
 def test_oxygen_numbers():
@@ -87,8 +90,11 @@ def test_oxygen_numbers():
     E = probes.transfer_efficiency(Cs, Cu, Cd)
     assert E == pytest.approx(1.0 - 1.0/r, rel=1e-12)
     assert probes.efficiency_at_20C(E, 20.0) == pytest.approx(E, rel=1e-12)
-    # colder water transfers less: E20 > E below 20 C
+    # colder water transfers less: E20 > E below 20 C; Gulliver's f at
+    # 10 C is 0.798, so E = 0.5 at 10 C is E20 = 1 - 0.5^(1/0.798)
     assert probes.efficiency_at_20C(E, T) > E
+    assert probes.efficiency_at_20C(0.5, 10.0) == pytest.approx(0.5806,
+                                                                abs=2e-4)
 
 
 def test_table4_error_definition_reproduces_the_papers_number():

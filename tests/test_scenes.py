@@ -32,6 +32,9 @@ def sphreaer(*args, timeout=900):
     ('chanson_chute', ['--dp', '0.03'], 'too coarse'),
     ('chanson_chute', ['--tank-depth', '0.1'], '--tank-depth'),
     ('cheng_spillway', ['--c0-air', '-3'], 'c0_air'),
+    ('cheng_spillway', ['--air-band', '0.6'], '--air-band'),
+    ('cheng_spillway', ['--air-inflow-speed', '-1'], '--air-inflow-speed'),
+    ('cheng_spillway', ['--average-from', '5'], '--average-from'),
 ])
 def test_bad_input_one_line_before_compiling(tmp_path, name, args, word):
     out = tmp_path/'out'
@@ -49,6 +52,27 @@ def test_unwritable_output_folder(tmp_path):
                     timeout=120)
     assert proc.returncode == 2, proc.stderr
     assert 'output folder' in proc.stderr.strip().splitlines()[-1]
+
+
+@pytest.mark.parametrize('dp', [0.004, 0.006, 0.008])
+def test_inflow_buffer_feeds_q(dp):
+    """The water buffer moves at U = q/(rows dp), so that its particles
+    (rho0 dp^2 each) feed exactly rho0 q; its rows are those the scene
+    builds."""
+    from sphreaer_pysph.examples.cheng_spillway import ChengScene
+    app = ChengScene()
+    app.args = ['--dp', str(dp)]
+    app._parse_command_line(force=True)
+    app.scheme.consume_user_options(app.options)
+    app.consume_user_options()
+    app.configure_scheme()
+    inlet = [pa for pa in app.create_particles() if pa.name == 'inlet'][0]
+    rows = len(np.unique(np.round(inlet.y/dp, 6)))
+    assert rows == app.inflow_rows
+    U = inlet.u[0]
+    assert np.all(inlet.u == U)
+    fed = U*np.sum(inlet.m)/app.buffer_length/1000.0  # m^2/s
+    assert fed == pytest.approx(0.0168, rel=1e-12)
 
 
 def _check_budgets(results, tol=1e-9):
