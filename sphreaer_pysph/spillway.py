@@ -68,6 +68,8 @@ class RunRecord(Tool):
         self.particle_steps = 0
         self.start = time.time()
         self.history = []
+        #: the code that runs (a report made later may run other code)
+        self.commit = git_commit()
 
     def post_step(self, solver):
         n = sum(pa.get_number_of_particles(real=True)
@@ -105,7 +107,7 @@ class RunRecord(Tool):
         path = os.path.join(self.app.output_dir, BUDGET_FILE)
         if self.app.rank == 0:
             with open(path + '.tmp', 'w') as f:
-                json.dump(dict(history=self.history), f)
+                json.dump(dict(commit=self.commit, history=self.history), f)
             os.replace(path + '.tmp', path)
 
 
@@ -473,7 +475,7 @@ class SpillwayScene(Application):
             window = np.array([len(times) - 1])
         arrays = [d['arrays'] for d in data]
         results = dict(case=self.case, parameters=self.parameters(),
-                       commit=git_commit(), command=self._command(),
+                       commit=self._run_commit(), command=self._command(),
                        output_dir=os.path.abspath(self.output_dir),
                        t_end=float(times[-1]),
                        averaging=dict(t_from=float(times[window[0]]),
@@ -500,6 +502,18 @@ class SpillwayScene(Application):
     def _command(self):
         args = getattr(self, 'args', None) or []
         return 'sphreaer run %s %s' % (self.fname, ' '.join(args))
+
+    def _run_commit(self):
+        """The commit the run was made with (from flow_budget.json), or
+        the current one marked as such for a run that wrote none."""
+        path = os.path.join(self.output_dir, BUDGET_FILE)
+        if os.path.exists(path):
+            with open(path) as f:
+                commit = json.load(f).get('commit')
+            if commit:
+                return commit
+        current = git_commit()
+        return None if current is None else 'report-time ' + current
 
     def _budget_history(self):
         path = os.path.join(self.output_dir, BUDGET_FILE)
