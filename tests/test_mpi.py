@@ -334,3 +334,43 @@ def test_blow_up_on_one_rank_stops_every_rank(tmp_path):
     text = proc.stdout + proc.stderr
     assert 'NumericalBlowUp' in text and 'far outside the domain' in text
     assert 'on rank' in text
+
+
+# ---------------------------------------------------------------------------
+# A spillway scene on 2 ranks: both phases' inflow and outlet buffers.
+
+def test_cheng_scene_on_two_ranks(tmp_path):
+    """The Cheng scene (dp = 0.008, 3 ms: warm-started water reaches the
+    outlet, air leaves there) on 2 ranks against 1: the same particles per
+    array, the same water and air mass and DO content (1e-8), the mass
+    budgets of both phases closed, and the outlet particles moving along
+    the floor (v = 0), which they only do if the new ones are found among
+    the ghosts correctly."""
+    if not os.path.exists(SCRIPT):
+        pytest.skip('console script %s not installed' % SCRIPT)
+    from pysph.solver.utils import get_files, load
+    args = ['run', 'cheng_spillway', '--dp', '0.008', '--tf', '0.003',
+            '--output-interval', '0.001', '-q']
+    out = {}
+    for ranks in (1, RANKS):
+        d = tmp_path/('r%d' % ranks)
+        proc, _ = launch([SCRIPT] + args + ['-d', d], ranks, cwd=tmp_path)
+        assert proc.returncode == 0, proc.stderr[-3000:]
+        res = json.loads((d/'results.json').read_text())
+        last = load(get_files(str(d))[-1])['arrays']
+        out[ranks] = (res, dict((n, (pa.get_number_of_particles(),
+                                     float(np.sum(pa.m)),
+                                     pa.v.copy() if n == 'outlet' else None,
+                                     float(np.sum(pa.m*pa.C/pa.rho))
+                                     if 'C' in pa.properties else 0.0))
+                                for n, pa in last.items()))
+    (r1, a1), (r2, a2) = out[1], out[RANKS]
+    for name in a1:
+        assert a1[name][0] == a2[name][0], name
+        assert a2[name][1] == pytest.approx(a1[name][1], rel=REL, abs=1e-12)
+        assert a2[name][3] == pytest.approx(a1[name][3], rel=REL, abs=1e-12)
+    assert a1['outlet'][0] > 0 and a1['air_outlet'][0] > 0
+    assert np.all(a2['outlet'][2] == 0.0)
+    for r in (r1, r2):
+        for phase in ('water', 'air'):
+            assert abs(r['budgets'][phase]['closure']) < 1e-9
