@@ -39,6 +39,11 @@ def test_record_is_consistent(path):
     if do[-1] is not None:
         assert probes.deficit_ratio(Cs, Cu, do[-1]) == pytest.approx(
             rec['r_double_prime'], rel=1e-12)
+        assert probes.transfer_efficiency(Cs, Cu, do[-1]) == pytest.approx(
+            rec['E'], rel=1e-12)
+        assert probes.efficiency_at_20C(
+            rec['E'], rec['water_temperature']) == pytest.approx(
+                rec['E20'], rel=1e-12)
     for phase in ('water', 'air'):
         assert abs(rec['budgets'][phase]['closure']) < 1e-9
     assert rec['steps'] > 0 and rec['wall_time'] > 0
