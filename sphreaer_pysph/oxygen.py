@@ -178,14 +178,15 @@ class InterfacialSource(Equation):
         self.nu_w = nu_w
         super(InterfacialSource, self).__init__(dest, sources)
 
-    def initialize(self, d_idx, d_n_air):
+    def initialize(self, d_idx, d_n_air, d_S_C):
         d_n_air[d_idx] = 0.0
+        d_S_C[d_idx] = 0.0
 
     def loop(self, d_idx, d_n_air, WIJ):
         if WIJ > 0.0:
             d_n_air[d_idx] += 1.0
 
-    def post_loop(self, d_idx, d_u, d_v, d_w, d_h, d_cs, d_C, d_aC,
+    def post_loop(self, d_idx, d_u, d_v, d_w, d_h, d_cs, d_C, d_aC, d_S_C,
                   d_n_air, d_n_fluid, d_dt_visc):
         if d_n_air[d_idx] > 0.0:
             speed = sqrt(d_u[d_idx]*d_u[d_idx] + d_v[d_idx]*d_v[d_idx] +
@@ -199,5 +200,7 @@ class InterfacialSource(Equation):
                     K = self.theta*speed*pow(bracket, 0.25)/sqrt(Re) / \
                         sqrt(self.sigma_t)
             At = 4.0*d_n_air[d_idx]/(d_n_fluid[d_idx]*self.dp)
-            d_aC[d_idx] += K*At*(self.Cs - d_C[d_idx])
+            # S_C alone as well, for the DO budget (budget.SourceIntegral)
+            d_S_C[d_idx] = K*At*(self.Cs - d_C[d_idx])
+            d_aC[d_idx] += d_S_C[d_idx]
             d_dt_visc[d_idx] = max(d_dt_visc[d_idx], d_h[d_idx]*K*At)

@@ -24,7 +24,7 @@ HYDRO_PROPS = ['x', 'y', 'z', 'u', 'v', 'w', 'm', 'h', 'rho', 'p', 'cs',
                'tag']
 WALL_PROPS = ['x', 'y', 'z', 'u', 'v', 'w', 'm', 'h', 'rho', 'rho0', 'p',
               'cs', 'arho', 'verlet_step', 'gid', 'pid', 'tag']
-DO_PROPS = ['C', 'aC', 'n_fluid', 'n_air', 'dt_visc']
+DO_PROPS = ['C', 'aC', 'S_C', 'n_fluid', 'n_air', 'dt_visc']
 OUTPUT_PROPS = ['x', 'y', 'u', 'v', 'rho', 'p', 'm', 'h', 'pid', 'gid', 'tag']
 # The Verlet history: with it, any output file restarts the run exactly
 # (``--restart-file``); the rates are recomputed on restart.

@@ -39,6 +39,7 @@ from pysph.solver.application import Application
 from pysph.sph.scheme import add_bool_argument
 from pysph.solver.tools import Tool
 
+from .budget import SourceIntegral
 from .errors import InputError
 from .geometry import cell_lattice, duct_lid
 from .guard import BlowUpGuard
@@ -70,6 +71,10 @@ class RunRecord(Tool):
         self.history = []
         #: the code that runs (a report made later may run other code)
         self.commit = git_commit()
+        self.source = SourceIntegral(flow.water)
+
+    def pre_step(self, solver):
+        self.source.pre_step(solver)
 
     def post_step(self, solver):
         n = sum(pa.get_number_of_particles(real=True)
@@ -103,7 +108,7 @@ class RunRecord(Tool):
         self.history.append(dict(
             t=t, step=step, wall_time=time.time() - self.start,
             particle_steps=total(self.particle_steps), stored=stored,
-            do_stored=do_stored, **b))
+            do_stored=do_stored, do_source=total(self.source.total), **b))
         path = os.path.join(self.app.output_dir, BUDGET_FILE)
         if self.app.rank == 0:
             with open(path + '.tmp', 'w') as f:
@@ -561,9 +566,11 @@ class SpillwayScene(Application):
         if 'C' in w.properties and last.get('do_stored') is not None:
             do0 = 1e3*float(np.sum(w.get('m')*w.get('C')/w.get('rho')))
             stored = last['do_stored'] - do0
+            source = last.get('do_source')
             out['do'] = dict(do_in=last['do_in'], do_out=last['do_out'],
-                             stored_change=stored,
-                             source=stored - last['do_in'] + last['do_out'],
+                             source=source, stored_change=stored,
+                             closure=None if source is None else
+                             last['do_in'] + source - last['do_out'] - stored,
                              units='mg per m of width', t=last['t'])
         return out
 

@@ -76,3 +76,12 @@ class FrozenInterface(Application):
         self.scheme.setup_properties([water, air])
         water.C[:] = 2.0
         return [water, air]
+
+
+class DamBreakDOBudget(DamBreakDO):
+    """The DO dam break counting the source's oxygen (budget.SourceIntegral)."""
+
+    def create_tools(self):
+        from sphreaer_pysph.budget import SourceIntegral
+        self.source = SourceIntegral('water')
+        return super().create_tools() + [self.source]

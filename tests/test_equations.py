@@ -578,6 +578,8 @@ def test_neighbour_count_and_interfacial_source(state):
     assert np.all(get(w, 'n_air') == n_air)
     assert np.all(get(w, 'n_fluid') == n_fluid)
     assert_close(get(w, 'aC') - aC0, S, 'aC (source)')
+    # the source's own rate, for the DO budget, is the same S (0 without air)
+    assert_close(get(w, 'S_C'), S, 'S_C')
     assert_close(get(w, 'dt_visc'), np.where(n_air > 0,
                                               np.maximum(dt_visc0, hKAt),
                                               dt_visc0), 'dt_visc')

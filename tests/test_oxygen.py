@@ -115,3 +115,20 @@ def test_source_only_near_air(tmp_path):
     assert near.sum() > 0 and (~near).sum() > 0
     assert np.array_equal(changed, near)
     assert np.all(w.C[near] > 2.0) and np.all(w.C[near] < app.scheme.Cs)
+
+
+def test_do_budget_closes_with_the_source(tmp_path):
+    """In a closed tank (the DO dam break, source on) the DO content
+    changes by exactly what the interfacial source added: the integral of
+    sum (m/rho) S_C dt (budget.SourceIntegral) against the content change,
+    both in mg per m of width, to 1e-9 relative: C's update is forward Euler
+    in the content and the other terms are pairwise antisymmetric."""
+    from do_apps import DamBreakDOBudget
+    app = DamBreakDOBudget(fname='db')
+    files = run_app(app, tmp_path, '--dp', '0.01', '--oxygen', '--theta', '5',
+                    '--max-steps', '300', '--pfreq', '300', '--openmp')
+    first = load(files[0])['arrays']['water']
+    last = load(files[-1])['arrays']['water']
+    change = 1e3*(do_content(last) - do_content(first))
+    assert app.source.total > 0
+    assert change == pytest.approx(app.source.total, rel=1e-9)
