@@ -29,7 +29,7 @@ def test_channel_discharge(tmp_path):
 
 
 class _Solver:
-    t, dt, comm = 0.0, 1e-3, None
+    t, dt, comm, count = 0.0, 1e-3, None, 0
 
 
 def test_outlet_buffer_and_backflow_bookkeeping():
