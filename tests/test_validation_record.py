@@ -70,7 +70,7 @@ def test_record_command_reproduces_its_parameters(path):
     now = app.parameters()
     for key in ('dp', 'c0_water', 'c_air', 'background_pressure', 'alpha',
                 'theta', 'water_continuity', 'pressure_form', 'q',
-                'air_band', 'warm_start', 'Cs', 'Cu'):
+                'air_band', 'warm_start', 'Cs', 'Cu', 'schmidt_K'):
         assert now[key] == pytest.approx(rec['parameters'][key]) \
             if isinstance(now[key], float) else \
             now[key] == rec['parameters'][key], key
