@@ -367,18 +367,21 @@ def test_cheng_scene_on_two_ranks(tmp_path):
     (r1, a1), (r2, a2) = out[1], out[RANKS]
     for name in a1:
         assert a1[name][0] == a2[name][0], name
-    # Per phase (the phase's array and its buffers): a particle that
-    # crosses an open boundary one step apart in the two runs (their
-    # round-off differs) moves its DO between arrays with a one-step
-    # difference: measured 8e-8 relative on the 2-particle outlet, 1e-11 on
-    # the phase.
+    # Per phase (the phase's array and its buffers). The mass is exact. The
+    # DO content is not held to REL: the round-off difference of the two
+    # runs grows in this violent flow (air at 10 m/s at the outlet) until a
+    # particle crosses the outflow section one step apart, and its C,
+    # frozen in the outlet, then differs by one step's change. Measured
+    # 8e-8 relative on the 2-particle outlet in one run and 2.4e-7 on the
+    # water phase in another; a decomposition error (a lost particle, a
+    # missing halo) is at least 1e-4 (module docstring).
     phases = {'water': ('water', 'inlet', 'outlet'),
               'air': ('air', 'air_inlet', 'air_outlet')}
     for phase, names in phases.items():
-        for k in (1, 3):
+        for k, rel in ((1, REL), (3, 1e-5)):
             v1 = sum(a1[n][k] for n in names)
             v2 = sum(a2[n][k] for n in names)
-            assert v2 == pytest.approx(v1, rel=REL, abs=1e-12), (phase, k)
+            assert v2 == pytest.approx(v1, rel=rel, abs=1e-12), (phase, k)
     assert a1['outlet'][0] > 0 and a1['air_outlet'][0] > 0
     assert np.all(a2['outlet'][2] == 0.0)
     for r in (r1, r2):
