@@ -204,7 +204,8 @@ def _check_output_dir(args):
         return
     try:
         os.makedirs(d, exist_ok=True)
-        probe = os.path.join(d, '.sphreaer-write-test')
+        # one probe file per process: under mpirun every rank checks
+        probe = os.path.join(d, '.sphreaer-write-test-%d' % os.getpid())
         with open(probe, 'w'):
             pass
         os.remove(probe)
