@@ -21,7 +21,6 @@ import os
 import numpy as np
 
 from sphreaer_pysph import probes
-from sphreaer_pysph.errors import InputError
 from sphreaer_pysph.geometry import ChansonChute, critical_depth
 from sphreaer_pysph.spillway import SpillwayScene
 
@@ -48,15 +47,10 @@ class ChansonScene(SpillwayScene):
         return s
 
     def make_geometry(self, dp, q, tank_depth):
-        if not (tank_depth is not None and tank_depth > 0):
-            raise InputError('--tank-depth must be > 0, got %r' % tank_depth)
         # the geometry's default head over the crest, 1.5 dc
         weir_height = tank_depth - 1.5*critical_depth(q)
-        try:
-            return ChansonChute(dp=dp, q=q, weir_height=weir_height,
-                                reservoir_length=0.25, back_wall=False)
-        except ValueError as exc:
-            raise InputError('--tank-depth %g m: %s' % (tank_depth, exc))
+        return ChansonChute(dp=dp, q=q, weir_height=weir_height,
+                            reservoir_length=0.25, back_wall=False)
 
     def crest_section(self):
         """The discharge is measured at the weir's brink."""

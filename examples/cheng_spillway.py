@@ -20,7 +20,6 @@ import os
 import numpy as np
 
 from sphreaer_pysph import probes
-from sphreaer_pysph.errors import InputError
 from sphreaer_pysph.geometry import ChengSpillway
 from sphreaer_pysph.spillway import SpillwayScene
 
@@ -38,13 +37,8 @@ class ChengScene(SpillwayScene):
     c0_water = 35.0             # Table 3
 
     def make_geometry(self, dp, q, tank_depth):
-        if not (tank_depth is not None and tank_depth > 0):
-            raise InputError('--tank-depth must be > 0, got %r' % tank_depth)
-        try:
-            return ChengSpillway(dp=dp, q=q, tank_depth=tank_depth,
-                                 reservoir_length=0.15, back_wall=False)
-        except ValueError as exc:
-            raise InputError('--tank-depth %g m: %s' % (tank_depth, exc))
+        return ChengSpillway(dp=dp, q=q, tank_depth=tank_depth,
+                             reservoir_length=0.15, back_wall=False)
 
     def case_results(self, arrays, times, window):
         g = self.geometry

@@ -194,7 +194,13 @@ class SpillwayScene(Application):
             raise InputError('--q must be > 0 (m^2/s), got %r' % o.q)
         if not (o.dp is not None and o.dp > 0):
             raise InputError('--dp must be > 0 (m), got %r' % o.dp)
-        self.geometry = self.make_geometry(o.dp, o.q, o.tank_depth)
+        if not (o.tank_depth is not None and o.tank_depth > 0):
+            raise InputError('--tank-depth must be > 0, got %r'
+                             % o.tank_depth)
+        try:
+            self.geometry = self.make_geometry(o.dp, o.q, o.tank_depth)
+        except ValueError as exc:
+            raise InputError('--tank-depth %g m: %s' % (o.tank_depth, exc))
         dc = self.geometry.dc
         if o.dp > dc/MIN_PARTICLES_PER_DC:
             raise InputError(
@@ -231,8 +237,9 @@ class SpillwayScene(Application):
                              % (self.final_time, o.average_from))
 
     def make_geometry(self, dp, q, tank_depth):
-        """The scene's :class:`geometry.SpillwayGeometry` (no back wall);
-        raise InputError for an impossible one."""
+        """The scene's :class:`geometry.SpillwayGeometry` (no back wall,
+        tank_depth > 0); a ValueError for an impossible one becomes an
+        InputError naming --tank-depth."""
         raise NotImplementedError
 
     # -- scheme ---------------------------------------------------------------
