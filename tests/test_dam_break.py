@@ -2,6 +2,7 @@
 import json
 
 import numpy as np
+import pytest
 from pysph.solver.utils import iter_output
 
 from sphreaer_pysph.examples.dam_break import DamBreak, martin_moyce
@@ -56,5 +57,31 @@ def check_energy(app):
         if len(energies) == 1:
             pe_water = np.sum(water.m*g*water.y)
     rise = (np.array(energies) - energies[0])/pe_water
+    print('MARGIN dam break energy: rise at most %.2e of the water PE, '
+          'end %+.1f %%' % (rise.max(), 100*rise[-1]))
     assert rise.max() < 0.01, rise
     assert energies[-1] < energies[0]
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize('cfl, dp', [(0.3, 0.01), (0.2, 0.02),
+                                     (0.2, 0.005)])
+def test_dam_break_margins(tmp_path, cfl, dp):
+    """The dam break at a larger CFL number and at a coarser (a/5) and a
+    finer (a/20) dp: no blow-up and the energy bound of the default test;
+    the front error is printed, and held to the same 10 %."""
+    app = DamBreak(fname='db')
+    app.run(['-d', str(tmp_path), '-q', '--dp', str(dp), '--T-final', '2.5',
+             '--cfl', str(cfl), '--openmp'])
+    app.post_process(app.info_filename)
+    with open(tmp_path/'results.json') as f:
+        res = json.load(f)
+    te, ze = martin_moyce()
+    use = (te >= 1.0) & (te <= 2.5)
+    z = np.interp(te[use], np.array(res['T']), np.array(res['Z']))
+    rel = np.abs(z - ze[use])/ze[use]
+    print('MARGIN dam break cfl=%g dp=%g: front error max %.1f %%'
+          % (cfl, dp, 100*rel.max()))
+    assert max(res['T']) >= 2.5 - 1e-6
+    check_energy(app)
+    assert rel.max() < 0.10, rel

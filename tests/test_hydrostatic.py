@@ -8,9 +8,9 @@ from sphreaer_pysph.examples.hydrostatic_tank import HydrostaticTank
 from sphreaer_pysph.guard import NumericalBlowUp
 
 
-def run_tank(tmp_path, *args):
+def run_tank(tmp_path, *args, dp=0.01):
     app = HydrostaticTank(fname='tank')
-    app.run(['-d', str(tmp_path), '-q', '--dp', '0.01', '--openmp',
+    app.run(['-d', str(tmp_path), '-q', '--dp', str(dp), '--openmp',
              '--pfreq', '200'] + list(args))
     return app, get_files(str(tmp_path))
 
@@ -82,3 +82,29 @@ def test_two_phase_tank_held_two_seconds(tmp_path):
           % (max(h['water'] for h in history),
              max(h['air'] for h in history if h['t'] > 0.25),
              max(abs(h['surface'] - surface0) for h in history)/app.dp))
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize('cfl, dp', [(0.3, 0.01), (0.2, 0.02),
+                                     (0.2, 0.005)])
+def test_tank_margins(tmp_path, cfl, dp):
+    """The 0.5 s tank at a larger CFL number and a coarser and a finer dp,
+    with the bounds of the default test (the surface bound in units of
+    each run's dp)."""
+    app, files = run_tank(tmp_path, '--tf-tank', '0.5', '--cfl', str(cfl),
+                          dp=dp)
+    history = tank_history(app, files)
+    surface0 = history[0]['surface']
+    print('MARGIN tank cfl=%g dp=%g: max water %.4f m/s, max air %.3f, '
+          'after 0.25 s %.3f m/s, surface drift %.3f dp' % (
+              cfl, dp, max(h['water'] for h in history),
+              max(h['air'] for h in history),
+              max(h['air'] for h in history if h['t'] > 0.25),
+              max(abs(h['surface'] - surface0) for h in history)/app.dp))
+    assert history[-1]['t'] == pytest.approx(0.5)
+    assert max(h['water'] for h in history) < 0.06
+    assert max(h['air'] for h in history) < 2.0
+    assert max(h['air'] for h in history if h['t'] > 0.25) < 0.5
+    for h in history:
+        assert abs(h['surface'] - surface0) < 0.5*app.dp
+        assert h['lowest_air'] > surface0

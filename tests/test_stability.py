@@ -57,5 +57,9 @@ def test_jet_margins(tmp_path, cfl, dp):
     """The same jet at a larger CFL number and a coarser and a finer dp."""
     E, umax, uair, app = run_jet(tmp_path, '--cfl', str(cfl), dp=dp)
     ke0 = 0.5*np.sum(app.particles[0].m)*JetOnStep.speed**2
+    print('MARGIN jet cfl=%g dp=%g: energy rise %.2e of KE0, end %+.1f %%, '
+          'max water speed %.2f x jet' % (
+              cfl, dp, np.max(E - E[0])/ke0, 100*(E[-1] - E[0])/ke0,
+              umax.max()/JetOnStep.speed))
     assert np.max(E - E[0]) <= 0.01*ke0
     assert umax.max() <= 2.0*JetOnStep.speed
