@@ -152,6 +152,15 @@ class FlowBoundaries(Tool):
                 total[key] = self.comm.allreduce(value)
         return total
 
+    def resume(self, budget):
+        """Go on from the totals of :meth:`budget` (a restarted run: on
+        one rank only under MPI, as the counters are summed over ranks)."""
+        for name in ('mass_in', 'mass_out', 'mass_back'):
+            getattr(self, name).update(budget.get(name, {}))
+        self.do_in = budget['do_in']*1e-3
+        self.do_out = budget['do_out']*1e-3
+        self.count_in = budget['count_in']
+
     def _ranks(self):
         return 1 if self.comm is None else self.comm.Get_size()
 

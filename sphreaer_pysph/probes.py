@@ -122,14 +122,18 @@ def section_discharge(arrays, x_section, width, names=WATER_ARRAYS):
     return q/width
 
 
-def averaging_window(times, average_from=None, fraction=0.4):
+def averaging_window(times, average_from=None, fraction=0.4, t_start=None):
     """Indices of the output times used for the time averages: those at or
-    after ``average_from``, or the last ``fraction`` of the run."""
+    after ``average_from``, or the last ``fraction`` of the run from
+    ``t_start`` (default the first output; a restarted run's folder may
+    start later than its run)."""
     times = np.asarray(times)
     if len(times) == 0:
         return np.zeros(0, dtype=int)
+    if t_start is None:
+        t_start = times[0]
     if average_from is None:
-        average_from = times[-1] - fraction*(times[-1] - times[0])
+        average_from = times[-1] - fraction*(times[-1] - t_start)
     return np.nonzero(times >= average_from - 1e-12)[0]
 
 

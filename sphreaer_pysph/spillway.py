@@ -57,63 +57,138 @@ BUDGET_FILE = 'flow_budget.json'
 
 
 class RunRecord(Tool):
-    """Writes, every ``every`` steps and at the last step, what the output files
-    do not hold: the open boundaries' mass and DO budgets, the step count,
-    the particle-steps and the wall time, as ``flow_budget.json`` in the
-    output folder (docs/results.md)."""
+    """Writes, every ``every`` steps, at every output step and at the last
+    step, what the output files do not hold: the open boundaries' mass and
+    DO budgets, the step count, the particle-steps and the wall time, as
+    ``flow_budget.json`` in the output folder (docs/results.md).
 
-    def __init__(self, app, flow, every=200):
+    A run restarted from one of its output files (``--restart-file``)
+    continues its budgets: ``resume`` is the record of the restart file's
+    step, from the ``flow_budget.json`` beside that file
+    (:func:`restart_record`); the counters go on from it and the history
+    before it is kept, so that the restarted run reports what an
+    uninterrupted run would (tests/test_scenes.py)."""
+
+    def __init__(self, app, flow, every=200, resume=None):
         self.app = app
         self.flow = flow
         self.every = int(every)
         self.particle_steps = 0
         self.start = time.time()
         self.history = []
-        #: the code that runs (a report made later may run other code)
-        self.commit = git_commit()
+        #: fluid mass and DO content at t = 0 (for the stored change)
+        self.initial = None
+        #: the code that runs (a report made later may run other code),
+        #: per segment of a restarted run
+        self.segments = [dict(from_step=0, commit=git_commit(),
+                              command=app._command())]
         self.source = SourceIntegral(flow.water)
+        if resume is not None:
+            self._resume(resume)
+
+    def _resume(self, saved):
+        record = saved['record']
+        self.history = [r for r in saved['history']
+                        if r['step'] <= record['step']]
+        self.initial = saved.get('initial')
+        self.segments = saved.get('segments') or [
+            dict(from_step=0, commit=saved.get('commit'), command=None)]
+        self.segments.append(dict(from_step=record['step'],
+                                  commit=git_commit(),
+                                  command=self.app._command()))
+        self.start = time.time() - record['wall_time']
+        # The counters are sums over the ranks: rank 0 carries the totals
+        # of the first segment, the other ranks start from zero.
+        if self.app.rank == 0:
+            self.particle_steps = record['particle_steps']
+            self.source.total = record.get('do_source') or 0.0
+            self.flow.resume(record)
 
     def pre_step(self, solver):
+        if self.initial is None:
+            self.initial = self._contents(solver)
         self.source.pre_step(solver)
 
     def post_step(self, solver):
         n = sum(pa.get_number_of_particles(real=True)
                 for pa in solver.particles)
         self.particle_steps += n
-        # post_step runs before the solver advances t and count
-        if (solver.count + 1) % self.every == 0 or \
-                solver.t + 1.5*solver.dt >= solver.tf:
-            self.write(solver, solver.t + solver.dt, solver.count + 1)
+        # post_step runs before the solver advances t and count; a record
+        # at every output step lets any output file restart the budgets
+        t_next = solver.t + solver.dt
+        times = np.asarray(solver.output_at_times)
+        dumps = (solver.count + 1) % solver.pfreq == 0 or (
+            len(times) and np.min(np.abs(times - t_next)) <
+            1e-6*solver.dt)
+        if (solver.count + 1) % self.every == 0 or dumps or \
+                t_next + 0.5*solver.dt >= solver.tf:
+            self.write(solver, float(t_next), int(solver.count) + 1)
 
-    def write(self, solver, t, step):
-        # collective under MPI: every rank calls it at the same steps
-        b = self.flow.budget()
+    def _total(self, solver, value):
         comm = getattr(solver, 'comm', None)
+        if comm is None or comm.Get_size() == 1:
+            return value
+        return comm.allreduce(value)
 
-        def total(value):
-            if comm is None or comm.Get_size() == 1:
-                return value
-            return comm.allreduce(value)
-
-        stored = dict((pa.name, total(float(np.sum(
+    def _contents(self, solver):
+        """Mass of each phase with open boundaries (kg/m) and DO content
+        of the water (mg/m) in the domain, over all ranks (collective)."""
+        b = self.flow.mass_in
+        stored = dict((pa.name, self._total(solver, float(np.sum(
             pa.m[:pa.get_number_of_particles(real=True)]))))
-            for pa in solver.particles if pa.name in b['mass_in'])
+            for pa in solver.particles if pa.name in b)
         water = [pa for pa in solver.particles if pa.name == self.flow.water]
         if water and 'C' in water[0].properties:
             w = water[0]
             n = w.get_number_of_particles(real=True)
-            do_stored = total(1e3*float(np.sum(w.m[:n]*w.C[:n]/w.rho[:n])))
+            do_stored = self._total(solver, 1e3*float(np.sum(
+                w.m[:n]*w.C[:n]/w.rho[:n])))
         else:
             do_stored = None
+        return dict(stored=stored, do_stored=do_stored)
+
+    def write(self, solver, t, step):
+        # collective under MPI: every rank calls it at the same steps
+        b = self.flow.budget()
         self.history.append(dict(
             t=t, step=step, wall_time=time.time() - self.start,
-            particle_steps=total(self.particle_steps), stored=stored,
-            do_stored=do_stored, do_source=total(self.source.total), **b))
+            particle_steps=self._total(solver, self.particle_steps),
+            do_source=self._total(solver, self.source.total),
+            **self._contents(solver), **b))
         path = os.path.join(self.app.output_dir, BUDGET_FILE)
         if self.app.rank == 0:
             with open(path + '.tmp', 'w') as f:
-                json.dump(dict(commit=self.commit, history=self.history), f)
+                json.dump(dict(commit=self.segments[0]['commit'],
+                               segments=self.segments, initial=self.initial,
+                               history=self.history), f)
             os.replace(path + '.tmp', path)
+
+
+def restart_record(restart_file):
+    """The saved budgets of a run at the step of one of its output files:
+    ``flow_budget.json`` beside the file, with ``record`` its entry at the
+    file's step. An InputError when there is none (the budgets could not
+    continue)."""
+    from pysph.solver.utils import load
+    if not os.path.isfile(restart_file):
+        raise InputError('--restart-file %s: no such file' % restart_file)
+    step = int(load(restart_file)['solver_data']['count'])
+    path = os.path.join(os.path.dirname(os.path.abspath(restart_file)),
+                        BUDGET_FILE)
+    if not os.path.isfile(path):
+        raise InputError('--restart-file %s: no %s beside it, so the run\'s '
+                         'budgets cannot continue' % (restart_file,
+                                                     BUDGET_FILE))
+    with open(path) as f:
+        saved = json.load(f)
+    at = [r for r in saved['history'] if r['step'] == step]
+    if not at:
+        raise InputError('--restart-file %s: %s has no record at its step '
+                         '%d (written by an older version?), so the run\'s '
+                         'budgets cannot continue' % (restart_file,
+                                                     BUDGET_FILE, step))
+    saved['record'] = at[-1]
+    return saved
 
 
 def git_commit():
@@ -235,6 +310,8 @@ class SpillwayScene(Application):
                 0 <= o.average_from < self.final_time:
             raise InputError('--average-from must be in [0, tf = %g), got %r'
                              % (self.final_time, o.average_from))
+        self.resume = (None if o.restart_file is None else
+                       restart_record(o.restart_file))
 
     def make_geometry(self, dp, q, tank_depth):
         """The scene's :class:`geometry.SpillwayGeometry` (no back wall,
@@ -443,7 +520,7 @@ class SpillwayScene(Application):
         guard = BlowUpGuard(self.solver, bounds=(
             xmin - self.buffer_length, xmax, ymin, ymax),
             dt_reference=self.scheme.get_timestep())
-        self.record = RunRecord(self, self.flow)
+        self.record = RunRecord(self, self.flow, resume=self.resume)
         return [guard, self.flow, self.record]
 
     # -- results ----------------------------------------------------------------
@@ -482,7 +559,10 @@ class SpillwayScene(Application):
             return None
         data = [load(f) for f in self.output_files]
         times = np.array([d['solver_data']['t'] for d in data])
-        window = probes.averaging_window(times, self.options.average_from)
+        # the run starts at t = 0 even when this folder holds only the
+        # outputs after a restart
+        window = probes.averaging_window(times, self.options.average_from,
+                                         t_start=0.0)
         if len(window) == 0:    # an interrupted run, stopped before it
             window = np.array([len(times) - 1])
         arrays = [d['arrays'] for d in data]
@@ -493,6 +573,7 @@ class SpillwayScene(Application):
                        averaging=dict(t_from=float(times[window[0]]),
                                       t_to=float(times[-1]),
                                       samples=int(len(window))))
+        results['segments'] = self._budget_file().get('segments')
         results.update(self._run_numbers(data))
         results['budgets'] = self._budgets(arrays)
         results['discharge'] = self._discharges(arrays, times, window)
@@ -516,23 +597,28 @@ class SpillwayScene(Application):
         return 'sphreaer run %s %s' % (self.fname, ' '.join(args))
 
     def _run_commit(self):
-        """The commit the run was made with (from flow_budget.json), or
-        the current one marked as such for a run that wrote none."""
-        path = os.path.join(self.output_dir, BUDGET_FILE)
-        if os.path.exists(path):
-            with open(path) as f:
-                commit = json.load(f).get('commit')
-            if commit:
-                return commit
+        """The commit the run was made with (from flow_budget.json; a
+        restarted run made with other code lists each, 'A + B'), or the
+        current one marked as such for a run that wrote none."""
+        saved = self._budget_file()
+        commits = [seg['commit'] for seg in saved.get('segments', [])
+                   if seg.get('commit')] or \
+            ([saved['commit']] if saved.get('commit') else [])
+        if commits:
+            return ' + '.join(c for k, c in enumerate(commits)
+                              if c not in commits[:k])
         current = git_commit()
         return None if current is None else 'report-time ' + current
 
-    def _budget_history(self):
+    def _budget_file(self):
         path = os.path.join(self.output_dir, BUDGET_FILE)
         if not os.path.exists(path):
-            return []
+            return {}
         with open(path) as f:
-            return json.load(f)['history']
+            return json.load(f)
+
+    def _budget_history(self):
+        return self._budget_file().get('history', [])
 
     def _run_numbers(self, data):
         h = self._budget_history()
@@ -551,7 +637,11 @@ class SpillwayScene(Application):
         """Water mass (kg/m) and DO content (mg/m): in, out, stored
         change and the closure in - out - stored change, at the last
         budget record (the last output when the run finished)."""
-        h = self._budget_history()
+        saved = self._budget_file()
+        h = saved.get('history', [])
+        # the contents at t = 0 (from the first output file for a record
+        # without them: that of a run that was never restarted)
+        initial = saved.get('initial') or {}
         first = arrays[0]
         out = {}
         if not h:
@@ -560,7 +650,9 @@ class SpillwayScene(Application):
         for phase in ('water', 'air'):
             if phase not in last['mass_in']:
                 continue
-            m0 = float(np.sum(first[phase].get('m')))
+            m0 = initial.get('stored', {}).get(phase)
+            if m0 is None:
+                m0 = float(np.sum(first[phase].get('m')))
             stored = last['stored'][phase] - m0
             back = last.get('mass_back', {}).get(phase, 0.0)
             out[phase] = dict(mass_in=last['mass_in'][phase],
@@ -571,7 +663,9 @@ class SpillwayScene(Application):
                               t=last['t'])
         w = first['water']
         if 'C' in w.properties and last.get('do_stored') is not None:
-            do0 = 1e3*float(np.sum(w.get('m')*w.get('C')/w.get('rho')))
+            do0 = initial.get('do_stored')
+            if do0 is None:
+                do0 = 1e3*float(np.sum(w.get('m')*w.get('C')/w.get('rho')))
             stored = last['do_stored'] - do0
             source = last.get('do_source')
             out['do'] = dict(do_in=last['do_in'], do_out=last['do_out'],

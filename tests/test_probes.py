@@ -108,6 +108,9 @@ def test_averaging_window_and_masked_mean():
     t = np.linspace(0.0, 1.0, 11)
     assert list(probes.averaging_window(t)) == [6, 7, 8, 9, 10]
     assert list(probes.averaging_window(t, 0.85)) == [9, 10]
+    # a restarted run's folder: the last 40 % of the run, not of the folder
+    assert list(probes.averaging_window(t[5:], t_start=0.0)) == [1, 2, 3,
+                                                                 4, 5]
     values = np.array([[1.0, 5.0], [3.0, 7.0]])
     mask = np.array([[True, False], [True, False]])
     mean, frac = probes.masked_mean(values, mask)

@@ -145,6 +145,49 @@ def test_report_rebuilds_results(cheng_run):
         assert after[key] == before[key]
 
 
+def test_restart_continues_the_budgets(cheng_run, tmp_path):
+    """A run restarted from one of its output files (here into another
+    folder) reports what the uninterrupted run reports: the same state and
+    the same budgets, whose counters go on from the flow_budget.json beside
+    the restart file."""
+    straight = json.loads((cheng_run/'results.json').read_text())
+    at = [f for f in get_files(str(cheng_run)) if
+          abs(load(f)['solver_data']['t'] - 0.004) < 1e-9][0]
+    out = tmp_path/'resumed'
+    proc = sphreaer('run', 'cheng_spillway', '--dp', '0.006', '--tf',
+                    '0.006', '--output-interval', '0.002', '-q', '-d', out,
+                    '--restart-file', at)
+    assert proc.returncode == 0, proc.stderr[-3000:]
+    resumed = json.loads((out/'results.json').read_text())
+    for key in ('steps', 'budgets', 'points', 'discharge',
+                'particles_final', 't_end'):
+        assert resumed[key] == straight[key], key
+    assert resumed['particle_steps'] == straight['particle_steps']
+    seg = resumed['segments']
+    assert [s['from_step'] for s in seg] == [0, load(at)['solver_data'][
+        'count']]
+    assert '--restart-file' in seg[1]['command']
+    a = load(get_files(str(cheng_run))[-1])['arrays']['water']
+    b = load(get_files(str(out))[-1])['arrays']['water']
+    for prop in ('x', 'y', 'u', 'v', 'rho', 'C'):
+        assert np.array_equal(a.get(prop), b.get(prop)), prop
+
+
+def test_restart_without_budget_record_is_refused(cheng_run, tmp_path):
+    """A restart file without its run's flow_budget.json beside it could not
+    continue the budgets: one line, exit status 2, before compiling."""
+    lone = tmp_path/'lone'
+    lone.mkdir()
+    src = get_files(str(cheng_run))[1]
+    (lone/os.path.basename(src)).write_bytes(open(src, 'rb').read())
+    proc = sphreaer('run', 'cheng_spillway', '--dp', '0.006', '-q', '-d',
+                    tmp_path/'out', '--restart-file',
+                    lone/os.path.basename(src), timeout=120)
+    assert proc.returncode == 2, proc.stderr
+    lines = [l for l in proc.stderr.strip().splitlines() if l]
+    assert len(lines) == 1 and 'flow_budget.json' in lines[0], proc.stderr
+
+
 def test_chanson_short_run_hydrodynamics_only(tmp_path):
     proc = sphreaer('run', 'chanson_chute', '--tf', '0.004',
                     '--output-interval', '0.002', '-q', '-d', tmp_path)
