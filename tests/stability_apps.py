@@ -23,6 +23,11 @@ class JetOnStep(Application):
     thickness = 0.03
     length = 0.08
     gap = 0.06
+    #: the fluid box (xmin, xmax, ymin, ymax), closed by the solid and a lid
+    box = (-0.2, 0.3, 0.0, 0.3)
+    #: the corner the jet aims at, and the jet axis's normal offset from it
+    edge = (0.0, 0.1)
+    offset = 0.0
 
     def __init__(self, dp=0.01, tf=0.05, **kw):
         self.dp = dp
@@ -47,18 +52,20 @@ class JetOnStep(Application):
     def create_particles(self):
         dp, s = self.dp, self.scheme
         solid = self.solid()
-        lid = Lid([(-0.2, 0.3), (0.3, 0.3)])
+        x0, x1, y0, y1 = self.box
+        lid = Lid([(x0, y1), (x1, y1)])
         # the jet: a lattice block in its own frame, rotated and placed
         a, b = cell_lattice(0.0, self.length, -0.5*self.thickness,
                             0.5*self.thickness, dp)
         t = np.array([np.cos(self.angle), -np.sin(self.angle)])
         n = np.array([np.sin(self.angle), np.cos(self.angle)])
-        start = np.array([0.0, 0.1]) - (self.gap + self.length)*t
+        start = np.array(self.edge) + self.offset*n - \
+            (self.gap + self.length)*t
         xw = start[0] + a*t[0] + b*n[0]
         yw = start[1] + a*t[1] + b*n[1]
         water = make_phase('water', xw, yw, rho=s.rho0_water, dp=dp,
                            hdx=s.hdx, u=self.speed*t[0], v=self.speed*t[1])
-        xf, yf = cell_lattice(-0.2, 0.3, 0.0, 0.3, dp, origin=(-0.2, 0.0))
+        xf, yf = cell_lattice(x0, x1, y0, y1, dp, origin=(x0, y0))
         ok = ~solid.inside(xf, yf)
         ok &= solid.distance(xf, yf) >= 0.5*dp
         ok &= lid.signed_distance(xf, yf) >= 0.5*dp
@@ -79,5 +86,31 @@ class JetOnStep(Application):
         return particles
 
     def create_tools(self):
-        return [BlowUpGuard(self.solver, bounds=(-0.2, 0.3, 0.0, 0.3),
+        return [BlowUpGuard(self.solver, bounds=self.box,
                             dt_reference=self.scheme.get_timestep())]
+
+
+class JetAtChengToe(JetOnStep):
+    """The toe of Cheng's chute: the last two steps (0.033 m high, 0.025 m
+    long, the 1:0.75 slope) above the horizontal floor, and a 5 m/s sheet
+    0.015 m thick (the clear-water depth on the chute is about 0.35 dc =
+    0.011 m) skimming the step edges at the slope's angle: it plunges into
+    the concave corner at the foot of the last riser and turns along the
+    floor, in a closed box of air. Box [-0.15, 0.25] x [0, 0.2]."""
+    angle = np.arctan2(0.033, 0.025)
+    thickness = 0.015
+    length = 0.06
+    gap = 0.0
+    box = (-0.15, 0.25, 0.0, 0.2)
+    edge = (-0.025, 0.066)
+
+    def __init__(self, dp=0.005, tf=0.04, **kw):
+        super().__init__(dp=dp, tf=tf, **kw)
+        # the sheet's lower face dp above the line of the step edges
+        self.offset = 0.5*self.thickness + dp
+
+    def solid(self):
+        return SolidProfile([(-0.15, 0.2), (-0.15, 0.099), (-0.05, 0.099),
+                             (-0.05, 0.066), (-0.025, 0.066),
+                             (-0.025, 0.033), (0.0, 0.033), (0.0, 0.0),
+                             (0.25, 0.0), (0.25, 0.2)])

@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 from pysph.solver.utils import get_files, iter_output
 
-from stability_apps import JetOnStep
+from stability_apps import JetAtChengToe, JetOnStep
 
 G = 9.8
 
@@ -20,8 +20,8 @@ def mechanical_energy(arrays):
     return e
 
 
-def run_jet(tmp_path, *args, dp=0.01):
-    app = JetOnStep(dp=dp, fname='jet')
+def run_jet(tmp_path, *args, dp=0.01, app_class=JetOnStep):
+    app = app_class(dp=dp, fname='jet')
     app.run(['-d', str(tmp_path), '-q', '--openmp'] + list(args))
     files = get_files(str(tmp_path))
     E, umax, uair = [], [], []
@@ -47,6 +47,25 @@ def test_jet_on_a_step_corner(tmp_path):
     assert np.max(E - E[0]) <= 0.01*ke0
     assert umax.max() <= 2.0*JetOnStep.speed
     # the impact must really dissipate: the jet hit the corner
+    assert E[-1] < E[0] - 0.05*ke0
+
+
+def test_jet_at_the_cheng_toe(tmp_path):
+    """A 5 m/s sheet, 3 particles thick (dp = 0.005), skims the last step
+    edges of Cheng's chute and plunges into the corner at the toe, over
+    0.04 s: the criteria of the step-corner jet (no blow-up; water <= 2 x
+    the sheet's speed; energy never above its start by more than 1 % of
+    the sheet's kinetic energy; the impact dissipates)."""
+    E, umax, uair, app = run_jet(tmp_path, dp=0.005,
+                                 app_class=JetAtChengToe)
+    ke0 = 0.5*np.sum(app.particles[0].m)*JetAtChengToe.speed**2
+    print('MARGIN toe: energy rise %.2e of KE0, end %+.1f %%, max water '
+          'speed %.2f x jet' % (np.max(E - E[0])/ke0,
+                               100*(E[-1] - E[0])/ke0,
+                               umax.max()/JetAtChengToe.speed))
+    assert len(E) == 11
+    assert np.max(E - E[0]) <= 0.01*ke0
+    assert umax.max() <= 2.0*JetAtChengToe.speed
     assert E[-1] < E[0] - 0.05*ke0
 
 
