@@ -120,8 +120,9 @@ class RunRecord(Tool):
         dumps = (solver.count + 1) % solver.pfreq == 0 or (
             len(times) and np.min(np.abs(times - t_next)) <
             1e-6*solver.dt)
-        if (solver.count + 1) % self.every == 0 or dumps or \
-                t_next + 0.5*solver.dt >= solver.tf:
+        last = t_next + 0.5*solver.dt >= solver.tf or \
+            solver.count + 1 >= solver.max_steps
+        if (solver.count + 1) % self.every == 0 or dumps or last:
             self.write(solver, float(t_next), int(solver.count) + 1)
 
     def _total(self, solver, value):
