@@ -165,6 +165,19 @@ class RunRecord(Tool):
             os.replace(path + '.tmp', path)
 
 
+def last_restart_file(directory):
+    """The last output file in ``directory`` that a run can continue from
+    (readable, with its budget record), or None."""
+    from pysph.solver.utils import get_files
+    for fname in reversed(get_files(directory)):
+        try:
+            restart_record(fname)
+        except (InputError, OSError, KeyError, ValueError):
+            continue      # e.g. a file cut short when the run was killed
+        return fname
+    return None
+
+
 def restart_record(restart_file):
     """The saved budgets of a run at the step of one of its output files:
     ``flow_budget.json`` beside the file, with ``record`` its entry at the
@@ -259,6 +272,11 @@ class SpillwayScene(Application):
         group.add_argument('--output-interval', dest='output_interval',
                            type=float, default=self.output_interval,
                            help='Time between output files (s).')
+        group.add_argument('--continue', dest='continue_run',
+                           action='store_true', default=False,
+                           help='Continue the run in the output folder from '
+                           'its last output file (a restart that keeps the '
+                           'budgets); start afresh when there is none.')
         group.add_argument('--average-from', dest='average_from', type=float,
                            default=None,
                            help='Start of the time averages of the probes '
@@ -311,6 +329,8 @@ class SpillwayScene(Application):
                 0 <= o.average_from < self.final_time:
             raise InputError('--average-from must be in [0, tf = %g), got %r'
                              % (self.final_time, o.average_from))
+        if o.continue_run and o.restart_file is None:
+            o.restart_file = last_restart_file(self.output_dir)
         self.resume = (None if o.restart_file is None else
                        restart_record(o.restart_file))
 

@@ -173,6 +173,24 @@ def test_restart_continues_the_budgets(cheng_run, tmp_path):
         assert np.array_equal(a.get(prop), b.get(prop)), prop
 
 
+def test_continue_an_interrupted_run(cheng_run, tmp_path):
+    """``--continue`` restarts from the last output in the folder: a run
+    stopped after 700 steps and continued reaches the uninterrupted run's
+    state and budgets."""
+    straight = json.loads((cheng_run/'results.json').read_text())
+    out = tmp_path/'broken'
+    args = ['run', 'cheng_spillway', '--dp', '0.006', '--tf', '0.006',
+            '--output-interval', '0.002', '-q', '-d', out]
+    proc = sphreaer(*(args + ['--max-steps', '700']))
+    assert proc.returncode == 0, proc.stderr[-3000:]
+    proc = sphreaer(*(args + ['--continue']))
+    assert proc.returncode == 0, proc.stderr[-3000:]
+    resumed = json.loads((out/'results.json').read_text())
+    assert [s['from_step'] for s in resumed['segments']] == [0, 700]
+    for key in ('steps', 'budgets', 'points', 'discharge', 't_end'):
+        assert resumed[key] == straight[key], key
+
+
 def test_restart_without_budget_record_is_refused(cheng_run, tmp_path):
     """A restart file without its run's flow_budget.json beside it could not
     continue the budgets: one line, exit status 2, before compiling."""
