@@ -1,0 +1,191 @@
+"""What accuracy costs in time: Cheng's spillway over dp and the cost levers
+of shared/notes/model.md (issue 4), as an automan study.
+
+    python studies/accuracy_cost.py            # run what is missing, tabulate
+    python studies/accuracy_cost.py Smoke     # 5 ms cases: checks the study
+
+automan runs each case once (`-d` its folder under outputs/accuracy_cost/)
+and skips the finished ones; every command carries ``--continue``, so a
+case interrupted with its session resumes from its last output when the
+study is run again (its budgets go on, docs/results.md). When all cases of
+a problem are done, ``run`` writes the table (Table 4 mean and worst error,
+r'' error, wall time, particle-steps, steps) to
+``docs/accuracy_cost_table.md`` and the plot of error against wall time to
+``docs/figures/accuracy_cost.png``, which docs/accuracy_cost.md discusses.
+
+The levers (each against the baseline at dp = 0.006):
+
+* resolution: dp = 0.008, 0.006, 0.004 (the paper's);
+* the air's sound speed: the paper's B_air = B_water against c_air = 40 m/s
+  (which needs ``--water-continuity water-walls``, docs/theory.md 19);
+* the air: a duct 1.6 dc deep over the flow against a deeper one (3.2 dc,
+  towards the paper's box of air);
+* the start: warm (water on the chute) against dry;
+* the time step: CFL 0.2 (eq. 23) against 0.3 (the stability margins of
+  docs/stability.md). The integrator itself is not a lever: the one-
+  evaluation kick-drift-kick went unstable (docs/theory.md 14), so only the
+  two-level Verlet remains.
+
+The sigma of eq. (20) is Banerjee's Schmidt number (``--sigma-K 500``) in
+every case, and theta the paper's 0.2: the study prices the levers, it
+does not fit (docs/validation.md says what is fitted, on what).
+"""
+import json
+import os
+import sys
+
+from automan.api import Automator, Problem, PySPHTask, Simulation
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+ROOT = os.path.dirname(HERE)
+sys.path.insert(0, ROOT)
+
+
+def sphreaer():
+    """The sphreaer command of the interpreter that runs the study."""
+    here = os.path.join(os.path.dirname(sys.executable), 'sphreaer')
+    return here if os.path.exists(here) else 'sphreaer'
+
+
+class ChengCost(Problem):
+    """The Cheng case over the levers, 1 s of flow averaged over the last
+    0.2 s."""
+    # adds `-d <case folder>`; a case is done when its .info says completed
+    task_cls = PySPHTask
+    tf = 1.0
+    average_from = 0.8
+    output_interval = 0.02
+    #: name -> the options that differ from the baseline
+    levers = {
+        'dp0.006': {},
+        'dp0.008': dict(dp=0.008),
+        'dp0.004': dict(dp=0.004),
+        'soft_air': dict(c0_air=40.0, water_continuity='water-walls'),
+        'deep_air': dict(air_band=0.098),
+        'dry_start': dict(no_warm_start=None),
+        'cfl0.3': dict(cfl=0.3),
+    }
+
+    def get_name(self):
+        return 'accuracy_cost'
+
+    def setup(self):
+        base = ('%s run cheng_spillway --continue --sigma-K 500 --tf %g '
+                '--output-interval %g --average-from %g' % (
+                    sphreaer(), self.tf, self.output_interval,
+                    self.average_from))
+        self.cases = []
+        for name, options in self.levers.items():
+            params = dict(dp=0.006)
+            params.update(options)
+            self.cases.append(Simulation(
+                root=self.input_path(name), base_command=base,
+                job_info=dict(n_core=1, n_thread=1), **params))
+
+    def run(self):
+        self.make_output_dir()
+        rows = [row(case) for case in self.cases]
+        write_table(rows, os.path.join(ROOT, 'docs',
+                                       '%s_table.md' % self.get_name()),
+                    self)
+        plot(rows, os.path.join(ROOT, 'docs', 'figures',
+                                '%s.png' % self.get_name()))
+
+
+class Smoke(ChengCost):
+    """The same study, 5 ms per case at dp = 0.008: checks that every case
+    starts, runs and is tabulated (its errors mean nothing)."""
+    tf = 0.005
+    average_from = 0.0
+    output_interval = 0.0025
+    levers = {'dp0.008': dict(dp=0.008),
+              'dry_start': dict(dp=0.008, no_warm_start=None)}
+
+    def get_name(self):
+        return 'accuracy_cost_smoke'
+
+    def run(self):
+        self.make_output_dir()
+        rows = [row(case) for case in self.cases]
+        write_table(rows, os.path.join(self.out_dir, 'table.md'), self)
+
+
+def row(case):
+    """The study's numbers of one finished case, from its results.json;
+    a case that blew up (no results.json, a guard message in its log) is
+    a row too, with the time it reached."""
+    path = case.input_path('results.json')
+    out = dict(name=case.name, params=case.params)
+    if not os.path.exists(path):
+        out['failed'] = True
+        return out
+    with open(path) as f:
+        res = json.load(f)
+    t4 = res.get('table4') or {}
+    out.update(
+        failed=False, t_end=res['t_end'], wall_time=res['wall_time'],
+        particle_steps=res['particle_steps'], steps=res['steps'],
+        mean_error=t4.get('mean_abs'), worst_error=t4.get('max_abs'),
+        r_error=res.get('r_double_prime_error'),
+        crest_error=res['discharge'].get('crest_error'))
+    return out
+
+
+def _pct(x):
+    return '-' if x is None else '%.1f %%' % (100*x)
+
+
+def write_table(rows, path, problem):
+    lines = ['<!-- written by studies/accuracy_cost.py (%s); do not edit -->'
+             % problem.__class__.__name__, '',
+             '| case | options | t (s) | Table 4 mean error | worst point '
+             '| r\'\' error | crest discharge | wall time (s) '
+             '| particle-steps | steps |',
+             '|---|---|---|---|---|---|---|---|---|---|']
+    for r in rows:
+        opts = ' '.join('%s=%s' % kv for kv in r['params'].items())
+        if r['failed']:
+            lines.append('| %s | %s | no results.json (blew up or still '
+                         'running: see its log) | | | | | | | |'
+                         % (r['name'], opts))
+            continue
+        lines.append('| %s | %s | %.3f | %s | %s | %s | %s | %.0f | %.3g '
+                     '| %d |' % (
+                         r['name'], opts, r['t_end'], _pct(r['mean_error']),
+                         _pct(r['worst_error']), _pct(r['r_error']),
+                         _pct(r['crest_error']), r['wall_time'],
+                         r['particle_steps'], r['steps']))
+    os.makedirs(os.path.dirname(path), exist_ok=True)
+    with open(path, 'w') as f:
+        f.write('\n'.join(lines) + '\n')
+
+
+def plot(rows, path):
+    import matplotlib
+    matplotlib.use('Agg')
+    from matplotlib import pyplot as plt
+    done = [r for r in rows if not r['failed'] and
+            r['mean_error'] is not None]
+    fig, ax = plt.subplots(figsize=(6, 4))
+    for r in done:
+        ax.plot(r['wall_time'], 100*r['mean_error'], 'o')
+        ax.annotate(r['name'], (r['wall_time'], 100*r['mean_error']),
+                    fontsize=8)
+    ax.axhline(8.8, color='grey', lw=0.5, label="Wan et al.'s 8.8 %")
+    ax.set_xscale('log')
+    ax.set_xlabel('wall time (s), this 2-core machine')
+    ax.set_ylabel('Table 4 mean |relative error| (%)')
+    ax.legend()
+    fig.tight_layout()
+    os.makedirs(os.path.dirname(path), exist_ok=True)
+    fig.savefig(path, dpi=120)
+    plt.close(fig)
+
+
+if __name__ == '__main__':
+    automator = Automator(
+        simulation_dir=os.path.join(ROOT, 'outputs', 'accuracy_cost'),
+        output_dir=os.path.join(ROOT, 'outputs', 'accuracy_cost',
+                                'figures'),
+        all_problems=[ChengCost, Smoke])
+    automator.run()
