@@ -135,6 +135,21 @@ def test_cheng_do_bounded_and_phases_kept(cheng_run):
     assert 'C' in last['inlet'].properties
 
 
+def test_walls_hold_the_fluid(cheng_run):
+    """No water or air particle gets into the solid over the run (the
+    geometry's signed distance stays positive at every output; over the
+    first 0.4 s of the dp = 0.006 run of docs/validation.md the water came
+    no closer than 0.30 dp to the wall surface)."""
+    from sphreaer_pysph.examples.cheng_spillway import ChengScene
+    g = ChengScene().make_geometry(0.006, 0.0168,
+                                   ChengScene.default_tank_depth)
+    for f in get_files(str(cheng_run)):
+        arrays = load(f)['arrays']
+        for name in ('water', 'air'):
+            pa = arrays[name]
+            assert g.signed_distance(pa.get('x'), pa.get('y')).min() > 0.0
+
+
 def test_report_rebuilds_results(cheng_run):
     before = json.loads((cheng_run/'results.json').read_text())
     (cheng_run/'results.json').unlink()
