@@ -74,3 +74,21 @@ def test_record_command_reproduces_its_parameters(path):
         assert now[key] == pytest.approx(rec['parameters'][key]) \
             if isinstance(now[key], float) else \
             now[key] == rec['parameters'][key], key
+
+
+STEADY = os.path.join(HERE, '..', 'docs', 'validation',
+                      'cheng_dp006_steady_sigmaK500.json')
+
+
+@pytest.mark.skipif(not os.path.exists(STEADY),
+                    reason='the steady record is not committed')
+def test_steady_record_discharge_over_the_crest():
+    """Issue 3's discharge check, on the committed 1 s run: averaged over
+    t = 0.8-1.0 s the discharge over the crest is within 5 % of q (the
+    tolerance fixed before the run finished: the reservoir's level adjusts
+    with a time constant of about 0.3 s, docs/validation.md)."""
+    with open(STEADY) as f:
+        rec = json.load(f)
+    assert rec['averaging']['t_from'] >= 0.8 - 1e-9
+    assert rec['t_end'] == pytest.approx(1.0)
+    assert abs(rec['discharge']['crest_error']) <= 0.05
