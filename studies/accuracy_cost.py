@@ -22,7 +22,10 @@ The levers (each against the baseline at dp = 0.006):
   towards the paper's box of air);
 * the start: warm (water on the chute) against dry;
 * the time step: CFL 0.2 (eq. 23) against 0.3 (the stability margins of
-  docs/stability.md). The integrator itself is not a lever: the one-
+  docs/stability.md);
+* the artificial viscosity: alpha = 0.1 against 0.01, the two ends of the
+  paper's range (with 0.1 the chute flow creeps at dp = 0.006,
+  docs/validation.md). The integrator itself is not a lever: the one-
   evaluation kick-drift-kick went unstable (docs/theory.md 14), so only the
   two-level Verlet remains.
 
@@ -64,6 +67,7 @@ class ChengCost(Problem):
         'deep_air': dict(air_band=0.098),
         'dry_start': dict(no_warm_start=None),
         'cfl0.3': dict(cfl=0.3),
+        'alpha0.01': dict(alpha=0.01),
     }
 
     def get_name(self):
