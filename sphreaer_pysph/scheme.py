@@ -55,7 +55,8 @@ class ReaerationScheme(Scheme):
                  air_buffers=(), hdx=1.225,
                  rho0_water=1000.0, rho0_air=1.09, c0_water=35.0,
                  c0_air=None, gamma_water=7.0, gamma_air=1.4, p_b=None,
-                 alpha_c=None, alpha=0.1, beta=0.0, xsph_eps=0.3,
+                 alpha_c=None, alpha=0.1, alpha_air=None, beta=0.0,
+                 xsph_eps=0.3,
                  gx=0.0, gy=-9.8, gz=0.0, pressure_form='two-phase',
                  water_continuity='all',
                  air_phase=True, oxygen=True, hydrodynamics=True,
@@ -97,6 +98,11 @@ class ReaerationScheme(Scheme):
             = p_b / 2
         alpha, beta : float
             artificial viscosity of eq. (7)
+        alpha_air : float or None
+            the alpha of eq. (7) for the air as the destination; None: alpha.
+            (The paper gives one alpha, in 0.01..0.1; a water film on a
+            chute two particles deep creeps under alpha = 0.1, while the
+            paper's stiff air needs its damping: docs/theory.md, reading 5.)
         xsph_eps : float
             epsilon of eq. (9)
         gx, gy, gz : float
@@ -146,6 +152,7 @@ class ReaerationScheme(Scheme):
         self.p_b = p_b
         self.alpha_c = alpha_c
         self.alpha = alpha
+        self.alpha_air = alpha_air
         self.beta = beta
         self.xsph_eps = xsph_eps
         self.gx = gx
@@ -220,7 +227,7 @@ class ReaerationScheme(Scheme):
             value = getattr(self, name)
             if not value >= 0:
                 raise InputError('%s must be >= 0, got %r' % (name, value))
-        for name in ('p_b', 'alpha_c'):
+        for name in ('p_b', 'alpha_c', 'alpha_air'):
             value = getattr(self, name)
             if value is not None and not value >= 0:
                 raise InputError('%s must be >= 0, got %r' % (name, value))
@@ -246,6 +253,10 @@ class ReaerationScheme(Scheme):
     def add_user_options(self, group):
         group.add_argument('--alpha', type=float, default=None,
                            help='Artificial viscosity alpha, eq. (7).')
+        group.add_argument('--alpha-air', dest='alpha_air', type=float,
+                           default=None,
+                           help='The alpha of eq. (7) for the air (default: '
+                           'alpha).')
         group.add_argument('--beta', type=float, default=None,
                            help='Artificial viscosity beta, eq. (7).')
         group.add_argument('--xsph-eps', dest='xsph_eps', type=float,
@@ -294,7 +305,8 @@ class ReaerationScheme(Scheme):
         group.set_defaults(cfl=self.cfl)
 
     def consume_user_options(self, options):
-        names = ['alpha', 'beta', 'xsph_eps', 'c0_water', 'c0_air', 'p_b',
+        names = ['alpha', 'alpha_air', 'beta', 'xsph_eps', 'c0_water',
+                 'c0_air', 'p_b',
                  'alpha_c', 'pressure_form', 'water_continuity', 'air_phase',
                  'oxygen', 'hydrodynamics', 'turbulent_diffusion', 'D_mol',
                  'Cs', 'theta', 'sigma_K']
@@ -393,7 +405,8 @@ class ReaerationScheme(Scheme):
                         else everything)),
                     pressure_gradient(dest=name, sources=everything),
                     MonaghanArtificialViscosity(
-                        dest=name, sources=everything, alpha=self.alpha,
+                        dest=name, sources=everything,
+                        alpha=self.alpha_of(name),
                         beta=self.beta),
                 ])
                 same_phase = self.waters if name == water else self.airs
@@ -410,6 +423,12 @@ class ReaerationScheme(Scheme):
             pairwise.extend(self._oxygen_equations(moving=False))
         groups.append(Group(equations=pairwise))
         return groups
+
+    def alpha_of(self, name):
+        """The alpha of eq. (7) for the fluid array ``name``."""
+        if name in self.airs and self.alpha_air is not None:
+            return self.alpha_air
+        return self.alpha
 
     def _oxygen_equations(self, moving):
         water, waters = self.water, self.waters

@@ -549,8 +549,8 @@ class SpillwayScene(Application):
         """Everything that defines the run, for results.json."""
         s = self.scheme
         names = ['dp', 'hdx', 'c0_water', 'c_air', 'B', 'B_air',
-                 'background_pressure', 'cohesion', 'alpha', 'beta',
-                 'xsph_eps', 'pressure_form', 'water_continuity',
+                 'background_pressure', 'cohesion', 'alpha', 'alpha_air',
+                 'beta', 'xsph_eps', 'pressure_form', 'water_continuity',
                  'air_phase', 'oxygen',
                  'hydrodynamics', 'D_mol', 'Cs', 'theta', 'sigma_t',
                  'schmidt_K',

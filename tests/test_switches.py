@@ -176,3 +176,20 @@ def test_background_pressure_scales_with_the_air():
     soft = make_scheme(c0_air=40.0)
     assert soft.background_pressure == pytest.approx(
         0.02*1.09*40.0**2/1.4)
+
+
+@pytest.mark.parametrize('alpha_air, expected', [(None, 0.1), (0.05, 0.05)])
+def test_alpha_per_phase(alpha_air, expected):
+    """alpha_air sets the artificial viscosity of the air's equation only;
+    unset, both phases use alpha."""
+    scheme = make_scheme(alpha=0.1, alpha_air=alpha_air)
+    av = dict((eq.dest, eq.alpha) for group in scheme.get_equations()
+              for eq in group.equations
+              if type(eq).__name__ == 'MonaghanArtificialViscosity')
+    assert av == {'water': 0.1, 'air': expected}
+
+
+def test_negative_alpha_air_is_refused():
+    from sphreaer_pysph.errors import InputError
+    with pytest.raises(InputError, match='alpha_air'):
+        make_scheme(alpha_air=-0.1)
