@@ -82,3 +82,22 @@ def test_jet_margins(tmp_path, cfl, dp):
               umax.max()/JetOnStep.speed))
     assert np.max(E - E[0]) <= 0.01*ke0
     assert umax.max() <= 2.0*JetOnStep.speed
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize('cfl, dp', [(0.3, 0.005), (0.2, 0.0075),
+                                     (0.2, 0.0025)])
+def test_toe_margins(tmp_path, cfl, dp):
+    """The sheet at the Cheng toe at a larger CFL number, and a coarser
+    (2 particles across the sheet) and a finer (6) dp: the criteria of the
+    default case."""
+    E, umax, uair, app = run_jet(tmp_path, '--cfl', str(cfl), dp=dp,
+                                 app_class=JetAtChengToe)
+    ke0 = 0.5*np.sum(app.particles[0].m)*JetAtChengToe.speed**2
+    print('MARGIN toe cfl=%g dp=%g: energy rise %.2e of KE0, end %+.1f %%, '
+          'max water speed %.2f x jet' % (
+              cfl, dp, np.max(E - E[0])/ke0, 100*(E[-1] - E[0])/ke0,
+              umax.max()/JetAtChengToe.speed))
+    assert np.max(E - E[0]) <= 0.01*ke0
+    assert umax.max() <= 2.0*JetAtChengToe.speed
+    assert E[-1] < E[0] - 0.05*ke0
