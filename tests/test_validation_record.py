@@ -92,3 +92,24 @@ def test_steady_record_discharge_over_the_crest():
     assert rec['averaging']['t_from'] >= 0.8 - 1e-9
     assert rec['t_end'] == pytest.approx(1.0)
     assert abs(rec['discharge']['crest_error']) <= 0.05
+
+
+WATER_ONLY = os.path.join(HERE, '..', 'docs', 'validation', 'boundaries',
+                          'cheng_dp006_water_only.json')
+
+
+def test_water_only_record_reaches_q():
+    """The open boundaries and the discharge probes on the committed
+    single-phase Cheng run (--no-air-phase, 2 s, averaged over 1.6-2.0 s):
+    the crest discharge within the 5 % fixed for the steady check above,
+    the outflow too, and the water budget closed. (The two-phase scene does
+    not reach a steady state yet: docs/validation.md.)"""
+    with open(WATER_ONLY) as f:
+        rec = json.load(f)
+    assert rec['parameters']['air_phase'] is False
+    assert rec['t_end'] == pytest.approx(2.0)
+    assert rec['averaging']['t_from'] >= 1.6 - 1e-9
+    assert abs(rec['discharge']['crest_error']) <= 0.05
+    assert abs(rec['discharge']['outflow_error']) <= 0.05
+    assert abs(rec['budgets']['water']['closure']) < 1e-9
+    assert 'air' not in rec['budgets']
