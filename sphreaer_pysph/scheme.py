@@ -100,9 +100,8 @@ class ReaerationScheme(Scheme):
             artificial viscosity of eq. (7)
         alpha_air : float or None
             the alpha of eq. (7) for the air as the destination; None: alpha.
-            (The paper gives one alpha, in 0.01..0.1; a water film on a
-            chute two particles deep creeps under alpha = 0.1, while the
-            paper's stiff air needs its damping: docs/theory.md, reading 5.)
+            (The paper gives one alpha, in 0.01..0.1; the paper's stiff air
+            needs more damping than the water: docs/theory.md, reading 5.)
         xsph_eps : float
             epsilon of eq. (9)
         gx, gy, gz : float

@@ -24,8 +24,7 @@ The levers (each against the baseline at dp = 0.006):
 * the time step: CFL 0.2 (eq. 23) against 0.3 (the stability margins of
   docs/stability.md);
 * the artificial viscosity: alpha = 0.1 against 0.01, the two ends of the
-  paper's range (with 0.1 the chute flow creeps at dp = 0.006,
-  docs/validation.md). The integrator itself is not a lever: the one-
+  paper's range (docs/validation.md). The integrator itself is not a lever: the one-
   evaluation kick-drift-kick went unstable (docs/theory.md 14), so only the
   two-level Verlet remains.
 
