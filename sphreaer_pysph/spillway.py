@@ -576,6 +576,7 @@ class SpillwayScene(Application):
         if self.rank > 0:       # rank 0 writes the (gathered) output files
             return None
         self.read_info(info_fname)
+        self._saved_budget = None   # the run may have gone on since
         if len(self.output_files) == 0:
             return None
         data = [load(f) for f in self.output_files]
@@ -632,11 +633,17 @@ class SpillwayScene(Application):
         return None if current is None else 'report-time ' + current
 
     def _budget_file(self):
+        """flow_budget.json of the output folder ({} when there is none),
+        read once per post-processing."""
+        cached = getattr(self, '_saved_budget', None)
+        if cached is not None:
+            return cached
         path = os.path.join(self.output_dir, BUDGET_FILE)
         if not os.path.exists(path):
             return {}
         with open(path) as f:
-            return json.load(f)
+            self._saved_budget = json.load(f)
+        return self._saved_budget
 
     def _budget_history(self):
         return self._budget_file().get('history', [])

@@ -33,6 +33,24 @@ def run_jet(tmp_path, *args, dp=0.01, app_class=JetOnStep):
     return np.array(E), np.array(umax), np.array(uair), app
 
 
+def check_jet(tmp_path, label, app_class, *args, dp):
+    """Run a jet case, print its MARGIN line and hold the bounds every jet
+    case shares: the energy never above its start by more than 1 % of the
+    jet's kinetic energy, the water never faster than 2 x the jet. Returns
+    the energies and that kinetic energy."""
+    E, umax, uair, app = run_jet(tmp_path, *args, dp=dp,
+                                 app_class=app_class)
+    speed = app_class.speed
+    ke0 = 0.5*np.sum(app.particles[0].m)*speed**2
+    print('MARGIN %s %s dp=%g: energy rise %.2e of KE0, end %+.1f %%, '
+          'max water speed %.2f x jet' % (
+              label, ' '.join(args), dp, np.max(E - E[0])/ke0,
+              100*(E[-1] - E[0])/ke0, umax.max()/speed))
+    assert np.max(E - E[0]) <= 0.01*ke0
+    assert umax.max() <= 2.0*speed
+    return E, ke0
+
+
 def test_jet_on_a_step_corner(tmp_path):
     """A 5 m/s jet hits a step edge in air. Over 0.05 s (impact at ~0.012 s,
     the splash along both treads), dp = 0.01 (the jet 4 particles thick):
@@ -41,11 +59,8 @@ def test_jet_on_a_step_corner(tmp_path):
     measured); the mechanical energy never above its initial value by more
     than 1 % of the jet's kinetic energy (measured: it only falls, by 60 %
     at the end)."""
-    E, umax, uair, app = run_jet(tmp_path)
+    E, ke0 = check_jet(tmp_path, 'jet', JetOnStep, dp=0.01)
     assert len(E) == 11
-    ke0 = 0.5*np.sum(app.particles[0].m)*JetOnStep.speed**2
-    assert np.max(E - E[0]) <= 0.01*ke0
-    assert umax.max() <= 2.0*JetOnStep.speed
     # the impact must really dissipate: the jet hit the corner
     assert E[-1] < E[0] - 0.05*ke0
 
@@ -56,16 +71,8 @@ def test_jet_at_the_cheng_toe(tmp_path):
     0.04 s: the criteria of the step-corner jet (no blow-up; water <= 2 x
     the sheet's speed; energy never above its start by more than 1 % of
     the sheet's kinetic energy; the impact dissipates)."""
-    E, umax, uair, app = run_jet(tmp_path, dp=0.005,
-                                 app_class=JetAtChengToe)
-    ke0 = 0.5*np.sum(app.particles[0].m)*JetAtChengToe.speed**2
-    print('MARGIN toe: energy rise %.2e of KE0, end %+.1f %%, max water '
-          'speed %.2f x jet' % (np.max(E - E[0])/ke0,
-                               100*(E[-1] - E[0])/ke0,
-                               umax.max()/JetAtChengToe.speed))
+    E, ke0 = check_jet(tmp_path, 'toe', JetAtChengToe, dp=0.005)
     assert len(E) == 11
-    assert np.max(E - E[0]) <= 0.01*ke0
-    assert umax.max() <= 2.0*JetAtChengToe.speed
     assert E[-1] < E[0] - 0.05*ke0
 
 
@@ -74,14 +81,7 @@ def test_jet_at_the_cheng_toe(tmp_path):
                                      (0.2, 0.005)])
 def test_jet_margins(tmp_path, cfl, dp):
     """The same jet at a larger CFL number and a coarser and a finer dp."""
-    E, umax, uair, app = run_jet(tmp_path, '--cfl', str(cfl), dp=dp)
-    ke0 = 0.5*np.sum(app.particles[0].m)*JetOnStep.speed**2
-    print('MARGIN jet cfl=%g dp=%g: energy rise %.2e of KE0, end %+.1f %%, '
-          'max water speed %.2f x jet' % (
-              cfl, dp, np.max(E - E[0])/ke0, 100*(E[-1] - E[0])/ke0,
-              umax.max()/JetOnStep.speed))
-    assert np.max(E - E[0]) <= 0.01*ke0
-    assert umax.max() <= 2.0*JetOnStep.speed
+    check_jet(tmp_path, 'jet', JetOnStep, '--cfl', str(cfl), dp=dp)
 
 
 @pytest.mark.slow
@@ -91,13 +91,6 @@ def test_toe_margins(tmp_path, cfl, dp):
     """The sheet at the Cheng toe at a larger CFL number, and a coarser
     (2 particles across the sheet) and a finer (6) dp: the criteria of the
     default case."""
-    E, umax, uair, app = run_jet(tmp_path, '--cfl', str(cfl), dp=dp,
-                                 app_class=JetAtChengToe)
-    ke0 = 0.5*np.sum(app.particles[0].m)*JetAtChengToe.speed**2
-    print('MARGIN toe cfl=%g dp=%g: energy rise %.2e of KE0, end %+.1f %%, '
-          'max water speed %.2f x jet' % (
-              cfl, dp, np.max(E - E[0])/ke0, 100*(E[-1] - E[0])/ke0,
-              umax.max()/JetAtChengToe.speed))
-    assert np.max(E - E[0]) <= 0.01*ke0
-    assert umax.max() <= 2.0*JetAtChengToe.speed
+    E, ke0 = check_jet(tmp_path, 'toe', JetAtChengToe, '--cfl', str(cfl),
+                       dp=dp)
     assert E[-1] < E[0] - 0.05*ke0
