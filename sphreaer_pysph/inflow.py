@@ -41,6 +41,24 @@ rarefaction would travel upstream at the speed of sound.
   speed they came in with stood still where the air was slow and blocked
   the outlet like a wall (tests/test_inflow.py).
 
+  A pressure outlet given the gravity ``g`` is a *free overfall* for a
+  free-surface phase (the water): its buffer moves at least at the
+  critical velocity of the depth before it,
+
+  .. math:: u_{out} = \max\left(\bar u + \frac{\bar p - p_b}{\rho_0 c},
+            \sqrt{g \bar h}\right), \qquad
+            \bar h = \frac{\sum_{near} m}{\rho_0 L_{out}},
+
+  the critical-depth condition of a free overfall (the flow passes
+  through critical depth just upstream of a brink; Henderson, Open Channel
+  Flow, 1966, 6.6). The acoustic characteristic alone cannot drain a layer
+  of water over a floor: its hydrostatic excess, rho0 g h/2, is worth
+  mm/s at the water's sound speed, so the buffer followed the water as it
+  slowed and the tailwater rose (docs/scenes.md, Outflow). With the
+  critical velocity, an outlet depth above critical speeds the buffer up,
+  and a supercritical flow leaves at its own speed. (The depth assumes
+  unaerated water from the floor up, per unit width.)
+
 Both act after each step (:class:`FlowBoundaries`, a PySPH ``Tool``), on the
 particles each rank owns; PySPH's parallel manager then redistributes. The
 tool keeps the mass (and the DO content) of each phase that came in and went
@@ -96,7 +114,9 @@ class FlowBoundaries(Tool):
         pressure_outlets : dict or None
             phase name -> ``dict(rho0=, p_b=, c=)`` (its rest density, the
             outlet's pressure and its sound speed), for the phases whose
-            outlet buffer is a pressure outlet (module docstring)
+            outlet buffer is a pressure outlet (module docstring); with
+            ``g=`` (the gravity's magnitude) too, the outlet is a free
+            overfall
         """
         arrays = dict((pa.name, pa) for pa in particles)
         self.arrays = arrays
@@ -234,15 +254,20 @@ class FlowBoundaries(Tool):
         near = (pa.x[:n] > self.x_out - self.outlet_length) & \
             (pa.x[:n] <= self.x_out)
         total = np.array([float(np.sum(pa.u[:n][near])),
-                          float(np.sum(pa.p[:n][near])), float(near.sum())])
+                          float(np.sum(pa.p[:n][near])), float(near.sum()),
+                          float(np.sum(pa.m[:n][near]))])
         if self._ranks() > 1:
             total = self.comm.allreduce(total)
         m = outlet.get_number_of_particles(real=True)
         if total[2] > 0 and m > 0:
             po = self.pressure_outlets[pa.name]
             u_mean, p_mean = total[0]/total[2], total[1]/total[2]
-            outlet.u[:m] = max(u_mean + (p_mean - po['p_b']) /
-                               (po['rho0']*po['c']), 0.0)
+            u_out = max(u_mean + (p_mean - po['p_b']) /
+                        (po['rho0']*po['c']), 0.0)
+            if po.get('g'):
+                depth = total[3]/(po['rho0']*self.outlet_length)
+                u_out = max(u_out, float(np.sqrt(po['g']*depth)))
+            outlet.u[:m] = u_out
             outlet.v[:m] = 0.0
 
     def _drain(self):

@@ -171,12 +171,12 @@ def last_restart_file(directory, fname):
     is needed: without a ``.info`` file PySPH's ``get_files`` guesses it
     from the folder's name.)"""
     from pysph.solver.utils import get_files
-    for fname in reversed(get_files(directory, fname=fname + '_')):
+    for path in reversed(get_files(directory, fname=fname + '_')):
         try:
-            restart_record(fname)
+            restart_record(path)
         except (InputError, OSError, KeyError, ValueError):
             continue      # e.g. a file cut short when the run was killed
-        return fname
+        return path
     return None
 
 
@@ -267,15 +267,21 @@ class SpillwayScene(Application):
                            type=float, default=None,
                            help='Speed of the air buffer at the inflow '
                            '(m/s); default that of the water, q/depth.')
-        for phase, default, what in (
-                ('air', 'pressure', 'the duct open to the atmosphere'),
-                ('water', 'zero-gradient', 'a free overfall')):
-            group.add_argument(
-                '--%s-outlet' % phase, dest='%s_outlet' % phase,
-                choices=['pressure', 'zero-gradient'], default=default,
-                help='The %s outlet past the toe: at the background '
-                'pressure (%s) or passing on the pressure inside (default: '
-                '%%(default)s; docs/scenes.md).' % (phase, what))
+        group.add_argument(
+            '--air-outlet', dest='air_outlet',
+            choices=['pressure', 'zero-gradient'], default='pressure',
+            help='The air outlet past the toe: at the background pressure '
+            '(the duct open to the atmosphere) or passing on the pressure '
+            'inside (default: %(default)s; docs/scenes.md).')
+        group.add_argument(
+            '--water-outlet', dest='water_outlet',
+            choices=['overfall', 'pressure', 'zero-gradient'],
+            default='zero-gradient',
+            help='The water outlet past the toe: a free overfall (at the '
+            'background pressure, leaving at least at the critical '
+            'velocity of its depth), at the background pressure only, or '
+            'passing on the pressure inside (default: %(default)s; '
+            'docs/scenes.md).')
         add_bool_argument(group, 'warm-start', dest='warm_start',
                           default=True,
                           help='Start with water on the chute (a guess of '
@@ -544,9 +550,11 @@ class SpillwayScene(Application):
         inflow = {'inlet': 'water'}
         s = self.scheme
         pressure_outlets = {}
-        if self.options.water_outlet == 'pressure':
+        if self.options.water_outlet in ('pressure', 'overfall'):
             pressure_outlets['water'] = dict(
                 rho0=s.rho0_water, p_b=s.background_pressure, c=s.c0_water)
+            if self.options.water_outlet == 'overfall':
+                pressure_outlets['water']['g'] = -s.gy
         if self.scheme.air_phase:
             outflow['air'] = 'air_outlet'
             inflow['air_inlet'] = 'air'

@@ -148,6 +148,37 @@ def test_pressure_outlet_lets_out_what_presses_on_it():
     assert list(make(0.0, 1050.0).u) == pytest.approx([0.5, 0.5])
 
 
+def test_overfall_outlet_leaves_at_least_at_critical_velocity():
+    """A pressure outlet given g (a free overfall) moves its buffer at
+    max(u + (p - p_b)/(rho0 c), sqrt(g h)), with h the water's mass within
+    outlet_length before x_out over rho0 outlet_length: slow deep water is
+    drawn out at the critical velocity, fast water leaves at its own."""
+    from pysph.base.utils import get_particle_array
+    from sphreaer_pysph.inflow import FlowBoundaries
+
+    def make(u_near, g=9.81):
+        # 0.06 kg/m of rho0 = 1 within 0.2 m of x_out: h = 0.3 m
+        water = get_particle_array(name='water', x=[0.5, 0.85, 0.9, 0.95],
+                                   y=[0.0]*4, u=[9.0] + [u_near]*3,
+                                   p=[5e3] + [1000.0]*3,
+                                   m=[0.5] + [0.02]*3, rho=[1.0]*4)
+        buf = get_particle_array(name='outlet', x=[1.05, 1.1], y=[0.0]*2,
+                                 u=[0.0, 0.0], m=[1.0]*2, rho=[1.0]*2)
+        po = dict(rho0=1.0, p_b=1000.0, c=100.0)
+        if g:
+            po['g'] = g
+        FlowBoundaries([water, buf], inflow={}, x_in=0.0,
+                       buffer_length=0.04, x_out=1.0,
+                       outflow={'water': 'outlet'}, outlet_length=0.2,
+                       pressure_outlets={'water': po}).post_step(_Solver())
+        return buf.u
+    critical = np.sqrt(9.81*0.3)
+    assert list(make(0.1)) == pytest.approx([critical]*2)
+    assert list(make(-0.5)) == pytest.approx([critical]*2)
+    assert list(make(3.0)) == pytest.approx([3.0]*2)
+    assert list(make(0.1, g=None)) == pytest.approx([0.1]*2)
+
+
 @pytest.mark.parametrize('outlet', ['pressure', 'zero-gradient'])
 def test_air_duct_outlet(tmp_path, outlet):
     """Air blown at U = 1 m/s into a duct that starts at rest. Through the
