@@ -45,12 +45,29 @@ class VerletIntegrator(Integrator):
     the quantities that need the new density), then evaluate the equations
     once for the next step."""
 
+    #: Set for a run restarted from an output file: the file holds the
+    #: accelerations that the straight run's next step uses, evaluated
+    #: *before* the tools' post-step changes (an outlet's density reset and
+    #: buffer velocity). Re-evaluating them on the changed state, as
+    #: PySPH's solver does at a start, made such a restart drift from the
+    #: straight run (tests/test_scenes.py).
+    use_stored_accelerations = False
+
     def one_timestep(self, t, dt):
         self.stage1()
         self.stage2()
         self.update_domain()
         self.do_post_stage(dt, 1)
         self.compute_accelerations()
+
+    def initial_acceleration(self, t, dt):
+        if not self.use_stored_accelerations:
+            super(VerletIntegrator, self).initial_acceleration(t, dt)
+            return
+        # compute_time_step reads the cached h.minimum, which an
+        # evaluation would have updated
+        for pa in self.acceleration_evals[0].particle_arrays:
+            pa.update_min_max()
 
     def compute_h_minimum(self):
         """The smallest h, for the adaptive time step, over the arrays that

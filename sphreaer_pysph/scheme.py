@@ -26,9 +26,13 @@ WALL_PROPS = ['x', 'y', 'z', 'u', 'v', 'w', 'm', 'h', 'rho', 'rho0', 'p',
               'cs', 'arho', 'verlet_step', 'gid', 'pid', 'tag']
 DO_PROPS = ['C', 'aC', 'S_C', 'n_fluid', 'n_air', 'dt_visc']
 OUTPUT_PROPS = ['x', 'y', 'u', 'v', 'rho', 'p', 'm', 'h', 'pid', 'gid', 'tag']
-# The Verlet history: with it, any output file restarts the run exactly
-# (``--restart-file``); the rates are recomputed on restart.
-RESTART_PROPS = ['u0', 'v0', 'rho0', 'verlet_step']
+# The Verlet history and the rates of the last evaluation, which the next
+# step uses: with them any output file restarts the run exactly
+# (``--restart-file``). Rates re-evaluated on restart would see the tools'
+# changes made after that evaluation (an outlet's density reset and buffer
+# velocity) and drift from the straight run (tests/test_scenes.py).
+RESTART_PROPS = ['u0', 'v0', 'rho0', 'verlet_step', 'au', 'av', 'ax', 'ay',
+                 'arho', 'aC', 'S_C', 'dt_cfl', 'dt_force']
 
 
 class ReaerationScheme(Scheme):
@@ -332,12 +336,18 @@ class ReaerationScheme(Scheme):
                 if self.turbulent_diffusion else 0.0)
         return self.D_mol + nu_t
 
+    @staticmethod
+    def default_kernel(dim):
+        """The kernel the scheme uses unless told otherwise (the paper's
+        Wendland quintic, eq. 3)."""
+        from pysph.base.kernels import WendlandQuintic
+        return WendlandQuintic(dim=dim)
+
     def configure_solver(self, kernel=None, integrator_cls=None,
                          extra_steppers=None, **kw):
-        from pysph.base.kernels import WendlandQuintic
         from pysph.solver.solver import Solver
         if kernel is None:
-            kernel = WendlandQuintic(dim=self.dim)
+            kernel = self.default_kernel(self.dim)
         steppers = {}
         if self.hydrodynamics:
             for name in self.fluids:
@@ -458,6 +468,15 @@ class ReaerationScheme(Scheme):
         if name in self.waters and self.oxygen:
             props += DO_PROPS
         return props
+
+    def stores_rates(self, particles):
+        """Whether arrays loaded from an output file hold the rates of
+        its step (RESTART_PROPS; outputs written before they were added do
+        not), so that a restart can step on without re-evaluating them."""
+        fluids = [pa for pa in particles if pa.name in self.fluids]
+        return bool(fluids) and all(
+            p in pa.output_property_arrays for pa in fluids
+            for p in RESTART_PROPS if p in pa.properties)
 
     def setup_properties(self, particles, clean=True):
         """Give each array the properties its equations need, and nothing

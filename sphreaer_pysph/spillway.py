@@ -571,13 +571,17 @@ class SpillwayScene(Application):
             xmin - self.buffer_length, xmax, ymin, ymax),
             dt_reference=self.scheme.get_timestep())
         self.record = RunRecord(self, self.flow, resume=self.resume)
+        if self.options.restart_file is not None and \
+                self.scheme.stores_rates(self.particles):
+            self.solver.integrator.use_stored_accelerations = True
         return [guard, self.flow, self.record]
 
     # -- results ----------------------------------------------------------------
     def parameters(self):
         """Everything that defines the run, for results.json."""
         s = self.scheme
-        names = ['dp', 'hdx', 'c0_water', 'c_air', 'B', 'B_air',
+        names = ['dp', 'hdx', 'rho0_water', 'rho0_air', 'gamma_water',
+                 'gamma_air', 'c0_water', 'c_air', 'B', 'B_air',
                  'background_pressure', 'cohesion', 'alpha', 'alpha_air',
                  'beta', 'xsph_eps', 'pressure_form', 'water_continuity',
                  'air_phase', 'oxygen',

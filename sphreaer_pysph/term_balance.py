@@ -24,6 +24,8 @@ import os
 import sys
 
 import numpy as np
+from compyle.api import declare
+from pysph.sph.equation import Equation
 
 #: downslope angle of the chute (degrees) per case: Cheng's 1:0.75 slope,
 #: Chanson & Toombes's steps of 0.1 m x 0.25 m
@@ -36,59 +38,102 @@ GROUPS = (('air', ('air', 'air_inlet', 'air_outlet')),
           ('water', ('water', 'inlet', 'outlet')))
 
 
+def _phase_constants(parameters):
+    """(rest density, Tait exponent) of the water and of the air: the run's,
+    from results.json, or the defaults of ReaerationScheme (which the
+    scenes use) for a record that predates them."""
+    import inspect
+    from .scheme import ReaerationScheme
+    default = dict((k, v.default) for k, v in inspect.signature(
+        ReaerationScheme.__init__).parameters.items())
+    get = lambda k: parameters.get(k, default[k])
+    return ((get('rho0_water'), get('gamma_water')),
+            (get('rho0_air'), get('gamma_air')))
+
+
 def _set_sound_speeds(arrays, parameters):
     """cs of every array from its density (eq. 10): the air's phase for
     the air arrays, the water's for the water and the walls."""
-    g_w, g_a = 7.0, 1.4
+    (rho_w, g_w), (rho_a, g_a) = _phase_constants(parameters)
     for name, pa in arrays.items():
         if 'cs' not in pa.properties:
             pa.add_property('cs')
         if name.startswith('air'):
-            c0, gamma, rho0 = parameters['c_air'], g_a, 1.09
+            c0, gamma, rho0 = parameters['c_air'], g_a, rho_a
         else:
-            c0, gamma, rho0 = parameters['c0_water'], g_w, 1000.0
+            c0, gamma, rho0 = parameters['c0_water'], g_w, rho_w
         pa.cs[:] = c0*(pa.rho/rho0)**(0.5*(gamma - 1.0))
+
+
+class StoreAcceleration(Equation):
+    """Zeroes the acceleration before its group's terms and copies what
+    they summed into slot ``slot`` of the strided ``tb_a`` (2 components
+    per slot) after them, so that one evaluator gives every term and
+    source group apart (one compile instead of one per pair). Put it last
+    in its group: its initialize then follows the terms' and its post_loop
+    follows theirs."""
+
+    def __init__(self, dest, slot, n_slots):
+        self.slot = slot
+        self.n_slots = n_slots
+        super(StoreAcceleration, self).__init__(dest, None)
+
+    def initialize(self, d_idx, d_au, d_av, d_aw):
+        d_au[d_idx] = 0.0
+        d_av[d_idx] = 0.0
+        d_aw[d_idx] = 0.0
+
+    def post_loop(self, d_idx, d_au, d_av, d_tb_a):
+        i = declare('int')
+        i = 2*(self.n_slots*d_idx + self.slot)
+        d_tb_a[i] = d_au[d_idx]
+        d_tb_a[i + 1] = d_av[d_idx]
 
 
 def accelerations(arrays, parameters, dest='water'):
     """Acceleration (ax, ay) of each particle of ``dest`` from each term and
     source group: a dict (term, group) -> (ax, ay), with term 'pressure'
     or 'viscosity'. ``arrays`` maps names to ParticleArrays (changed: cs is
-    set, au/av/aw overwritten); ``parameters`` as in results.json."""
-    from pysph.base.kernels import WendlandQuintic
+    set, au/av/aw overwritten, tb_a added to dest); ``parameters`` as in
+    results.json."""
     from pysph.sph.equation import Group
     from pysph.tools.sph_evaluator import SPHEvaluator
     from .momentum import (MonaghanArtificialViscosity,
                            PressureGradientTwoPhase)
+    from .scheme import ReaerationScheme
     _set_sound_speeds(arrays, parameters)
     present = [n for n, pa in arrays.items()
                if pa.get_number_of_particles() > 0]
     pas = [arrays[n] for n in present]
-    d = arrays[dest]
-    out = {}
+    for pa in pas:
+        for p in ('au', 'av', 'aw'):
+            if p not in pa.properties:
+                pa.add_property(p)
+    pairs = []
     for group, names in GROUPS:
         if group == 'air' and not parameters.get('air_phase', True):
             continue        # a run without the air keeps its arrays idle
         sources = [n for n in names if n in present]
         if not sources:
             continue
-        for term, eq in (
-                ('pressure', PressureGradientTwoPhase(dest, sources)),
-                ('viscosity', MonaghanArtificialViscosity(
-                    dest, sources, alpha=parameters['alpha'],
-                    beta=parameters.get('beta', 0.0)))):
-            for pa in pas:
-                for p in ('au', 'av', 'aw'):
-                    if p not in pa.properties:
-                        pa.add_property(p)
-            d.au[:] = 0.0
-            d.av[:] = 0.0
-            d.aw[:] = 0.0
-            ev = SPHEvaluator(pas, [Group(equations=[eq])], dim=2,
-                              kernel=WendlandQuintic(dim=2))
-            ev.evaluate(0.0, 1e-6)
-            out[(term, group)] = (d.au.copy(), d.av.copy())
-    return out
+        pairs.append((('pressure', group),
+                      PressureGradientTwoPhase(dest, sources)))
+        pairs.append((('viscosity', group), MonaghanArtificialViscosity(
+            dest, sources, alpha=parameters['alpha'],
+            beta=parameters.get('beta', 0.0))))
+    d = arrays[dest]
+    n_slots = len(pairs)
+    if 'tb_a' in d.properties:
+        d.remove_property('tb_a')
+    d.add_property('tb_a', stride=2*n_slots)
+    groups = [Group(equations=[eq, StoreAcceleration(dest, k, n_slots)])
+              for k, (_, eq) in enumerate(pairs)]
+    SPHEvaluator(pas, groups, dim=2,
+                 kernel=ReaerationScheme.default_kernel(2)).evaluate(0.0,
+                                                                     1e-6)
+    a = d.tb_a.reshape(-1, n_slots, 2)
+    return dict((key, (a[:, k, 0].copy(), a[:, k, 1].copy()))
+                for k, (key, _) in enumerate(pairs))
 
 
 def balance(arrays, parameters, x_from, x_to, angle, moving=0.3,

@@ -87,16 +87,9 @@ def _check_budgets(results, tol=1e-9):
 def cheng_run(tmp_path_factory):
     out = tmp_path_factory.mktemp('cheng')
     proc = sphreaer('run', 'cheng_spillway', '--dp', '0.006', '--tf',
-                    '0.006', '--output-interval', '0.002', '-q', '-d', out,
-                    *ZERO_GRADIENT)
+                    '0.006', '--output-interval', '0.002', '-q', '-d', out)
     assert proc.returncode == 0, proc.stderr[-3000:]
     return out
-
-
-#: The short Cheng run and its restarts use the zero-gradient air outlet:
-#: with the pressure outlet a restart is not bitwise the straight run
-#: (test_restart_is_exact_with_the_pressure_outlet, a strict xfail).
-ZERO_GRADIENT = ('--air-outlet', 'zero-gradient')
 
 
 def test_cheng_short_run_writes_results(cheng_run):
@@ -180,7 +173,7 @@ def test_restart_continues_the_budgets(cheng_run, tmp_path):
     out = tmp_path/'resumed'
     proc = sphreaer('run', 'cheng_spillway', '--dp', '0.006', '--tf',
                     '0.006', '--output-interval', '0.002', '-q', '-d', out,
-                    '--restart-file', at, *ZERO_GRADIENT)
+                    '--restart-file', at)
     assert proc.returncode == 0, proc.stderr[-3000:]
     resumed = json.loads((out/'results.json').read_text())
     for key in ('steps', 'budgets', 'points', 'discharge',
@@ -204,7 +197,7 @@ def test_continue_an_interrupted_run(cheng_run, tmp_path):
     straight = json.loads((cheng_run/'results.json').read_text())
     out = tmp_path/'broken'
     args = ['run', 'cheng_spillway', '--dp', '0.006', '--tf', '0.006',
-            '--output-interval', '0.002', '-q', '-d', out, *ZERO_GRADIENT]
+            '--output-interval', '0.002', '-q', '-d', out]
     proc = sphreaer(*(args + ['--max-steps', '700']))
     assert proc.returncode == 0, proc.stderr[-3000:]
     proc = sphreaer(*(args + ['--continue']))
@@ -215,25 +208,36 @@ def test_continue_an_interrupted_run(cheng_run, tmp_path):
         assert resumed[key] == straight[key], key
 
 
-@pytest.mark.xfail(strict=True, reason='measured: the restarted run takes '
-                   '1963 steps to t = 0.006 s, the straight run 1965 (cause '
-                   'not found yet: docs/scenes.md)')
-def test_restart_is_exact_with_the_pressure_outlet(tmp_path):
-    """With the (default) pressure outlet for the air, a run restarted
-    from its output at t = 0.004 s takes as many steps to 0.006 s as the
-    straight run."""
-    args = ['run', 'cheng_spillway', '--dp', '0.006', '--tf', '0.006',
-            '--output-interval', '0.002', '-q']
-    proc = sphreaer(*(args + ['-d', tmp_path/'straight']))
-    assert proc.returncode == 0, proc.stderr[-3000:]
-    at = [f for f in get_files(str(tmp_path/'straight')) if
-          abs(load(f)['solver_data']['t'] - 0.004) < 1e-9][0]
-    proc = sphreaer(*(args + ['-d', tmp_path/'resumed', '--restart-file',
-                              at]))
-    assert proc.returncode == 0, proc.stderr[-3000:]
-    steps = [json.loads((tmp_path/d/'results.json').read_text())['steps']
-             for d in ('straight', 'resumed')]
-    assert steps[0] == steps[1]
+def test_output_files_hold_the_rates_a_restart_needs(cheng_run, tmp_path):
+    """The output files hold the rates of their step, so a restart steps
+    on with them (the outlets change the state after each evaluation, and
+    re-evaluated rates made the restart drift: 1,963 against 1,965 steps to
+    0.006 s with the pressure outlet); a file without them, as written
+    before, is still accepted and the rates are re-evaluated."""
+    import h5py
+    from pysph.solver.utils import load as load_file
+    from sphreaer_pysph.examples.cheng_spillway import ChengScene
+    src = get_files(str(cheng_run))[1]
+    app = ChengScene()
+    app.args = ['--dp', '0.006']
+    app._parse_command_line(force=True)
+    app.scheme.consume_user_options(app.options)
+    app.consume_user_options()
+    app.configure_scheme()
+    arrays = list(load_file(src)['arrays'].values())
+    assert app.scheme.stores_rates(arrays)
+    old = tmp_path/'old.hdf5'
+    old.write_bytes(open(src, 'rb').read())
+    with h5py.File(str(old), 'a') as f:
+        for name in ('water', 'air'):
+            group = f['particles'][name]['arrays']
+            attrs = dict(group['au'].attrs)
+            del group['au']
+            group.create_dataset('au', data=np.zeros(0, dtype='f4'))
+            group['au'].attrs.update(attrs)
+            group['au'].attrs['stored'] = False      # as written before
+    assert not app.scheme.stores_rates(
+        list(load_file(str(old))['arrays'].values()))
 
 
 def test_continue_finds_a_copied_output(cheng_run, tmp_path):
