@@ -276,7 +276,7 @@ class SpillwayScene(Application):
         group.add_argument(
             '--water-outlet', dest='water_outlet',
             choices=['overfall', 'pressure', 'zero-gradient'],
-            default='zero-gradient',
+            default='overfall',
             help='The water outlet past the toe: a free overfall (at the '
             'background pressure, leaving at least at the critical '
             'velocity of its depth), at the background pressure only, or '

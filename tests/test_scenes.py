@@ -98,8 +98,8 @@ def test_cheng_short_run_writes_results(cheng_run):
     assert res['parameters']['dp'] == 0.006
     assert res['parameters']['water_continuity'] == 'all'
     assert res['parameters']['warm_start'] is True
-    assert res['parameters']['air_outlet'] == 'zero-gradient'
-    assert res['parameters']['water_outlet'] == 'zero-gradient'
+    assert res['parameters']['air_outlet'] == 'pressure'
+    assert res['parameters']['water_outlet'] == 'overfall'
     assert res['steps'] > 100 and res['particle_steps'] > 1e5
     assert res['wall_time'] > 0
     assert [p['number'] for p in res['points']] == list(range(1, 8))

@@ -49,25 +49,43 @@ def test_record_is_consistent(path):
     assert rec['steps'] > 0 and rec['wall_time'] > 0
 
 
-@pytest.mark.parametrize('path', RECORDS, ids=os.path.basename)
+#: every committed record, of both scenes
+ALL_RECORDS = sorted(glob.glob(os.path.join(HERE, '..', 'docs', 'validation',
+                                            '**', '*.json'), recursive=True))
+
+
+@pytest.mark.parametrize('path', ALL_RECORDS, ids=os.path.basename)
 def test_record_command_reproduces_its_parameters(path):
     """The recorded command, parsed by the current scene, gives the
     recorded model parameters (the record is re-runnable)."""
+    from sphreaer_pysph.examples.chanson_chute import ChansonScene
     from sphreaer_pysph.examples.cheng_spillway import ChengScene
     with open(path) as f:
         rec = json.load(f)
+    scene = dict(cheng=ChengScene, chanson=ChansonScene)[rec['case']]
     args = shlex.split(rec['command'])[3:]
     # the output folder of the original run is not needed
     if '-d' in args:
         i = args.index('-d')
         del args[i:i + 2]
-    app = ChengScene()
+    # A record without the outlets' kinds ran before their options
+    # existed, with zero-gradient outlets only (docs/scenes.md, Outflow);
+    # the scene's defaults have changed since.
+    outlets = dict((k, rec['parameters'].get(k, 'zero-gradient'))
+                   for k in ('air_outlet', 'water_outlet'))
+    for key, kind in outlets.items():
+        option = '--' + key.replace('_', '-')
+        if option not in args:
+            args += [option, kind]
+    app = scene()
     app.args = args
     app._parse_command_line(force=True)
     app.scheme.consume_user_options(app.options)
     app.consume_user_options()
     app.configure_scheme()
     now = app.parameters()
+    for key, kind in outlets.items():
+        assert now[key] == kind, key
     for key in ('dp', 'c0_water', 'c_air', 'background_pressure', 'alpha',
                 'theta', 'water_continuity', 'pressure_form', 'q',
                 'air_band', 'warm_start', 'Cs', 'Cu', 'schmidt_K'):
@@ -153,4 +171,31 @@ def test_chanson_two_phase_record_outflow_reaches_q():
     because it fails: over 1.2-1.6 s the outflow within 5 % of q."""
     with open(CHANSON_STEADY) as f:
         rec = json.load(f)
+    assert abs(rec['discharge']['outflow_error']) <= 0.05
+
+
+CHANSON_OVERFALL = os.path.join(HERE, '..', 'docs', 'validation', 'chanson',
+                                'chanson_dp008_two_phase_2p6s.json')
+
+
+@pytest.mark.skipif(not os.path.exists(CHANSON_OVERFALL),
+                    reason='the 2.6 s Chanson record is not committed')
+def test_chanson_overfall_record_is_steady():
+    """The Chanson run continued from 1.6 s with the overfall water outlet
+    (the tailwater had risen behind the pressure outlet). Written at
+    t = 1.85 s of that run, before its averaging window: over 2.2-2.6 s
+    the weir and the outflow within 5 % of q (the bound of the checks
+    above), so that the water stored in the domain changes by less than
+    5 % of what is fed; both budgets closed; air leaving at the toe."""
+    with open(CHANSON_OVERFALL) as f:
+        rec = json.load(f)
+    assert rec['case'] == 'chanson'
+    assert rec['parameters']['air_phase'] is True
+    assert rec['parameters']['water_outlet'] == 'overfall'
+    assert rec['t_end'] == pytest.approx(2.6)
+    assert rec['averaging']['t_from'] >= 2.2 - 1e-9
+    for phase in ('water', 'air'):
+        assert abs(rec['budgets'][phase]['closure']) < 1e-9
+    assert rec['budgets']['air']['mass_out'] > 0.01
+    assert abs(rec['discharge']['crest_error']) <= 0.05
     assert abs(rec['discharge']['outflow_error']) <= 0.05
