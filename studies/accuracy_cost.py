@@ -1,8 +1,9 @@
 """What accuracy costs in time: Cheng's spillway over dp and the cost levers
 of shared/notes/model.md (issue 4), as an automan study.
 
-    python studies/accuracy_cost.py            # run what is missing, tabulate
-    python studies/accuracy_cost.py Smoke     # 5 ms cases: checks the study
+    python studies/accuracy_cost.py ChengCost       # 1 s per case
+    python studies/accuracy_cost.py ChengLeverCost  # 10 ms: the costs only
+    python studies/accuracy_cost.py Smoke           # 5 ms: checks the study
 
 automan runs each case once (`-d` its folder under outputs/accuracy_cost/)
 and skips the finished ones; every command carries ``--continue``, so a
@@ -113,6 +114,53 @@ class Smoke(ChengCost):
         write_table(rows, os.path.join(self.out_dir, 'table.md'), self)
 
 
+class ChengLeverCost(ChengCost):
+    """The price of each lever alone: the same cases, 10 ms of flow each
+    from the start, tabulated as wall time and steps per second of flow
+    and particle-steps per second (docs/accuracy_cost.md). Their errors
+    mean nothing (10 ms); the costs are those of the flow's first
+    moments, before the fast water compresses the air and the air's time
+    step falls (docs/performance.md)."""
+    tf = 0.01
+    average_from = 0.0
+    output_interval = 0.005
+
+    def get_name(self):
+        return 'accuracy_cost_levers'
+
+    def run(self):
+        self.make_output_dir()
+        rows = [row(case) for case in self.cases]
+        write_cost_table(rows, os.path.join(ROOT, 'docs',
+                                            '%s_table.md' % self.get_name()),
+                         self)
+
+
+def write_cost_table(rows, path, problem):
+    base = dict((r['name'], r) for r in rows).get('dp0.006')
+    lines = ['<!-- written by studies/accuracy_cost.py (%s); do not edit -->'
+             % problem.__class__.__name__, '',
+             '| case | options | particles | steps per s of flow '
+             '| wall time per s of flow (h) | against dp0.006 '
+             '| particle-steps/s |',
+             '|---|---|---|---|---|---|---|']
+    for r in rows:
+        opts = ' '.join('%s=%s' % kv for kv in r['params'].items())
+        if r['failed']:
+            lines.append('| %s | %s | no results.json (blew up or still '
+                         'running: see its log) | | | | |' % (r['name'], opts))
+            continue
+        per_s = r['wall_time']/r['t_end']
+        ratio = ('%.2f' % (per_s/(base['wall_time']/base['t_end']))
+                 if base and not base['failed'] else '-')
+        lines.append('| %s | %s | %d | %.3g | %.2f | %s | %.3g |' % (
+            r['name'], opts, r['particles'], r['steps']/r['t_end'],
+            per_s/3600.0, ratio, r['particle_steps']/r['wall_time']))
+    os.makedirs(os.path.dirname(path), exist_ok=True)
+    with open(path, 'w') as f:
+        f.write('\n'.join(lines) + '\n')
+
+
 def row(case):
     """The study's numbers of one finished case, from its results.json;
     a case that blew up (no results.json, a guard message in its log) is
@@ -128,9 +176,12 @@ def row(case):
     out.update(
         failed=False, t_end=res['t_end'], wall_time=res['wall_time'],
         particle_steps=res['particle_steps'], steps=res['steps'],
-        mean_error=t4.get('mean_abs'), worst_error=t4.get('max_abs'),
+        mean_error=t4.get('mean_abs'), worst_error=t4.get('worst_abs'),
         r_error=res.get('r_double_prime_error'),
-        crest_error=res['discharge'].get('crest_error'))
+        crest_error=res['discharge'].get('crest_error'),
+        particles=sum(res['particles_final'].values())
+        if isinstance(res.get('particles_final'), dict)
+        else res.get('particles_final'))
     return out
 
 
@@ -190,5 +241,5 @@ if __name__ == '__main__':
         simulation_dir=os.path.join(ROOT, 'outputs', 'accuracy_cost'),
         output_dir=os.path.join(ROOT, 'outputs', 'accuracy_cost',
                                 'figures'),
-        all_problems=[ChengCost, Smoke])
+        all_problems=[ChengCost, ChengLeverCost, Smoke])
     automator.run()

@@ -1,0 +1,63 @@
+"""The accuracy-cost study's tabulation (studies/accuracy_cost.py), on a
+committed run record: the numbers in its rows are the record's."""
+import json
+import os
+import shutil
+import sys
+
+import pytest
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+RECORD = os.path.join(HERE, '..', 'docs', 'validation',
+                      'cheng_dp006_warm_sigmaK500.json')
+
+pytest.importorskip('automan')
+sys.path.insert(0, os.path.join(HERE, '..', 'studies'))
+import accuracy_cost  # noqa: E402
+
+
+class _Case:
+    def __init__(self, folder, name, params):
+        self.folder, self.name, self.params = folder, name, params
+
+    def input_path(self, *parts):
+        return os.path.join(self.folder, *parts)
+
+
+def _cases(tmp_path):
+    done = tmp_path/'dp0.006'
+    done.mkdir()
+    shutil.copy(RECORD, str(done/'results.json'))
+    missing = tmp_path/'soft_air'
+    missing.mkdir()
+    return [_Case(str(done), 'dp0.006', dict(dp=0.006)),
+            _Case(str(missing), 'soft_air', dict(c0_air=40.0))]
+
+
+def test_rows_carry_the_record_numbers(tmp_path):
+    with open(RECORD) as f:
+        rec = json.load(f)
+    done, missing = [accuracy_cost.row(c) for c in _cases(tmp_path)]
+    assert missing['failed'] and not done['failed']
+    assert done['mean_error'] == rec['table4']['mean_abs']
+    assert done['worst_error'] == rec['table4']['worst_abs']
+    assert done['r_error'] == rec['r_double_prime_error']
+    assert done['wall_time'] == rec['wall_time']
+    assert done['particles'] == sum(rec['particles_final'].values())
+
+
+def test_tables_are_written(tmp_path):
+    rows = [accuracy_cost.row(c) for c in _cases(tmp_path)]
+    problem = accuracy_cost.ChengLeverCost.__new__(
+        accuracy_cost.ChengLeverCost)
+    accuracy_cost.write_table(rows, str(tmp_path/'a.md'), problem)
+    accuracy_cost.write_cost_table(rows, str(tmp_path/'b.md'), problem)
+    a = (tmp_path/'a.md').read_text().splitlines()
+    b = (tmp_path/'b.md').read_text().splitlines()
+    with open(RECORD) as f:
+        rec = json.load(f)
+    assert '%.1f %%' % (100*rec['table4']['worst_abs']) in a[4]
+    assert 'no results.json' in a[5] and 'no results.json' in b[5]
+    # the baseline against itself, and its wall time per second of flow
+    assert '| 1.00 |' in b[4]
+    assert '%.2f' % (rec['wall_time']/rec['t_end']/3600) in b[4]
