@@ -18,7 +18,15 @@ rarefaction would travel upstream at the speed of sound.
 * **outflow**: a fluid particle that crosses ``x_out`` moves into its
   phase's outlet buffer, where it keeps the horizontal velocity it had
   (the outflow is over a horizontal floor); outlet
-  particles beyond ``x_out + outlet_length`` are removed. (With no outlet
+  particles beyond ``x_out + outlet_length + run_out`` are removed. Where
+  walls end at ``x_out + outlet_length`` (the end of the floor), ``run_out``
+  of at least the kernel's support keeps the removals out of every wall
+  particle's reach: a wall's density, integrated by the continuity
+  equation, keeps the kernel weight of each particle removed beside it
+  (the particle came near and never left). With the removals at the floor's
+  end, the last wall particle of Chanson's floor reached 1.5e6 kg/m^3 by
+  t = 2 s and the run stopped with a collapsed time step
+  (docs/validation.md). (With no outlet
   buffer for a phase its particles are removed at ``x_out``, which is right
   only without a background pressure.) An outlet buffer keeps the density
   of each particle as it entered, which passes the pressure inside on to
@@ -88,7 +96,7 @@ class BufferStep(IntegratorStep):
 class FlowBoundaries(Tool):
     def __init__(self, particles, inflow, x_in, buffer_length, x_out=None,
                  outflow=None, outlet_length=None, water='water',
-                 history_every=1, pressure_outlets=None):
+                 history_every=1, pressure_outlets=None, run_out=0.0):
         """
         Parameters
         ----------
@@ -117,6 +125,9 @@ class FlowBoundaries(Tool):
             outlet buffer is a pressure outlet (module docstring); with
             ``g=`` (the gravity's magnitude) too, the outlet is a free
             overfall
+        run_out : float
+            how far the outlet buffers run on past ``outlet_length`` before
+            their particles are removed (module docstring)
         """
         arrays = dict((pa.name, pa) for pa in particles)
         self.arrays = arrays
@@ -131,6 +142,9 @@ class FlowBoundaries(Tool):
             if outlet_length is None or not outlet_length > 0:
                 raise ValueError('outlet buffers need an outlet_length > 0')
         self.outlet_length = outlet_length
+        if not run_out >= 0:
+            raise ValueError('run_out must be >= 0, got %r' % run_out)
+        self.run_out = float(run_out)
         self.pressure_outlets = dict(pressure_outlets or {})
         unknown = set(self.pressure_outlets) - set(
             f for f, b in outflow.items() if b)
@@ -294,7 +308,7 @@ class FlowBoundaries(Tool):
             n = outlet.get_number_of_particles(real=True)
             if n == 0:
                 continue
-            gone = np.where(outlet.x[:n] > self.x_out +
-                            self.outlet_length)[0]
+            gone = np.where(outlet.x[:n] > self.x_out + self.outlet_length +
+                            self.run_out)[0]
             if len(gone):
                 outlet.remove_particles(gone)

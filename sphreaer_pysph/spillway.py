@@ -30,6 +30,7 @@ Subclasses give the geometry and the case's numbers, and their own
 post-processing (:mod:`sphreaer_pysph.probes`).
 """
 import json
+import math
 import os
 import subprocess
 import time
@@ -389,6 +390,13 @@ class SpillwayScene(Application):
         return self.geometry.x_end - self.outlet_length
 
     @property
+    def outlet_run_out(self):
+        """How far the outlet buffers run on past the end of the floor:
+        the kernel's support, rounded up to whole dp (inflow module)."""
+        support = self.scheme.default_kernel(2).radius_scale*self.scheme.hdx
+        return math.ceil(support)*self.dp
+
+    @property
     def inflow_rows(self):
         """Rows of the water buffer: the lattice rows (y = (j + 1/2) dp)
         from dp/2 above the reservoir floor up to the pool level."""
@@ -565,7 +573,7 @@ class SpillwayScene(Application):
             self.particles, inflow=inflow, x_in=g.x_start,
             buffer_length=self.buffer_length, x_out=self.x_out,
             outflow=outflow, outlet_length=self.outlet_length,
-            pressure_outlets=pressure_outlets)
+            pressure_outlets=pressure_outlets, run_out=self.outlet_run_out)
         xmin, xmax, ymin, ymax = g.bounds(layers=g.layers)
         guard = BlowUpGuard(self.solver, bounds=(
             xmin - self.buffer_length, xmax, ymin, ymax),
@@ -598,7 +606,8 @@ class SpillwayScene(Application):
                  inflow_velocity=self.inflow_velocity,
                  output_interval=self.options.output_interval,
                  x_in=self.geometry.x_start, x_out=self.x_out,
-                 outlet_length=self.outlet_length, openmp=bool(
+                 outlet_length=self.outlet_length,
+                 outlet_run_out=self.outlet_run_out, openmp=bool(
                      getattr(self.options, 'with_openmp', False)))
         return p
 

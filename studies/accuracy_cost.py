@@ -58,6 +58,8 @@ class ChengCost(Problem):
     tf = 1.0
     average_from = 0.8
     output_interval = 0.02
+    #: cores automan reserves per case (each case runs on one thread)
+    n_core = 1
     #: name -> the options that differ from the baseline
     levers = {
         'dp0.006': {},
@@ -84,7 +86,7 @@ class ChengCost(Problem):
             params.update(options)
             self.cases.append(Simulation(
                 root=self.input_path(name), base_command=base,
-                job_info=dict(n_core=1, n_thread=1), **params))
+                job_info=dict(n_core=self.n_core, n_thread=1), **params))
 
     def run(self):
         self.make_output_dir()
@@ -124,6 +126,8 @@ class ChengLeverCost(ChengCost):
     tf = 0.01
     average_from = 0.0
     output_interval = 0.005
+    #: one case at a time, so that the cases are timed alike
+    n_core = 2
 
     def get_name(self):
         return 'accuracy_cost_levers'

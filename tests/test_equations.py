@@ -417,6 +417,38 @@ def test_tait_eos_and_wall_eos(state):
     assert np.any(state['water']['rho'] < RHO_W)
 
 
+@pytest.mark.xfail(strict=True, reason='WallTaitEOS resets rho to rho0 '
+                   'below it, as PySPH\'s TaitEOSHGCorrection does: a '
+                   'ratchet (docs/scenes.md, Walls); clamping only the '
+                   'pressure lets the walls under the inflow buffer drift '
+                   'down to 60 kg/m^3 in 0.6 s (measured), so the fix needs '
+                   'the inflow buffer\'s back end out of the walls\' reach')
+def test_wall_eos_does_not_ratchet_the_density(state):
+    """A wall particle whose density the continuity equation moves down
+    and back up by the same amount (fluid leaving and coming back) ends at
+    the density it started with. PySPH's TaitEOSHGCorrection, which resets
+    rho to rho0 below it, keeps the rise and forgets the dip: the second
+    case, which shows that the test can tell the two apart."""
+    from pysph.sph.wc.basic import TaitEOSHGCorrection
+    for eos, ratchets in (
+            (TaitEOSHGCorrection('wall', None, rho0=RHO_W, c0=C0_W,
+                                 gamma=GAMMA_W), True),
+            (WallTaitEOS('wall', None, rho0=RHO_W, B=B, gamma=GAMMA_W,
+                         p_b=P_B), False)):
+        arrays = make_arrays(state)
+        wall = arrays['wall']
+        wall.rho[:] = RHO_W
+        ev = evaluate(arrays, [Group(equations=[eos], real=False)])
+        for step in range(20):
+            wall.rho[:] += -0.5 if step < 10 else 0.5     # dt * arho
+            ev.evaluate(t=0.0, dt=1e-5)
+        rho = get(wall, 'rho')
+        if ratchets:
+            assert np.allclose(rho, RHO_W + 5.0)
+        else:
+            assert np.allclose(rho, RHO_W, rtol=0, atol=1e-9)
+
+
 def test_continuity_viscosity_xsph_timestep(state):
     """ContinuityEquation (eq. 4, fluids and wall), MonaghanArtificialViscosity
     (eqs. 7-8), XSPHCorrection (eq. 9, correction only, in ax, ay) and

@@ -72,6 +72,49 @@ def test_outlet_buffer_and_backflow_bookkeeping():
     assert b['mass_back'] == {'water': 0.0, 'air': 0.01}
 
 
+def test_outlet_buffer_runs_out_before_removal():
+    """With run_out, an outlet particle is removed only past x_out +
+    outlet_length + run_out; a negative run_out is refused."""
+    from pysph.base.utils import get_particle_array
+    from sphreaer_pysph.inflow import FlowBoundaries
+    water = get_particle_array(name='water', x=[0.5], m=[1.0], rho=[1.0])
+    outlet = get_particle_array(name='outlet', x=[1.25, 1.29, 1.31],
+                                m=[1.0]*3, rho=[1.0]*3)
+    flow = FlowBoundaries([water, outlet], inflow={}, x_in=0.0,
+                          buffer_length=0.04, x_out=1.0,
+                          outflow={'water': 'outlet'}, outlet_length=0.2,
+                          run_out=0.1)
+    flow.post_step(_Solver())
+    assert sorted(outlet.x) == [1.25, 1.29]
+    with pytest.raises(ValueError, match='run_out'):
+        FlowBoundaries([water, outlet], inflow={}, x_in=0.0,
+                       buffer_length=0.04, x_out=1.0,
+                       outflow={'water': 'outlet'}, outlet_length=0.2,
+                       run_out=-0.01)
+
+
+@pytest.mark.parametrize('scene', ['cheng', 'chanson'])
+def test_scene_removes_outlet_particles_out_of_the_walls_reach(scene):
+    """The scenes remove outlet particles only beyond the kernel's support
+    from every wall particle: a wall's continuity density keeps the kernel
+    weight of each particle removed within its reach (the Chanson run's
+    last floor particle reached 1.5e6 kg/m^3 by t = 2 s when the removals
+    were at the floor's end)."""
+    from sphreaer_pysph.examples.chanson_chute import ChansonScene
+    from sphreaer_pysph.examples.cheng_spillway import ChengScene
+    app = dict(cheng=ChengScene, chanson=ChansonScene)[scene]()
+    app.args = []
+    app._parse_command_line(force=True)
+    app.scheme.consume_user_options(app.options)
+    app.consume_user_options()
+    app.configure_scheme()
+    xw, yw = app.geometry.wall_points()
+    support = app.scheme.default_kernel(2).radius_scale*app.scheme.hdx*app.dp
+    removal = app.x_out + app.outlet_length + app.outlet_run_out
+    assert removal - xw.max() >= support
+    assert app.x_out + app.outlet_length - xw.max() < support  # needed
+
+
 def test_pressure_outlet_takes_the_rest_density():
     """A phase with a pressure outlet: a particle that crosses x_out enters
     its outlet buffer with the phase's rest density (the buffer then holds
