@@ -295,6 +295,13 @@ class SpillwayScene(Application):
                            help='Continue the run in the output folder from '
                            'its last output file (a restart that keeps the '
                            'budgets); start afresh when there is none.')
+        group.add_argument('--reset-wall-density', dest='reset_wall_density',
+                           action='store_true', default=False,
+                           help='At a restart, set the walls\' density back '
+                           'to its value at a start (to continue a run made '
+                           'before the outlet buffers ran out of the walls\' '
+                           'reach, docs/validation.md); a fresh start has it '
+                           'so already.')
         group.add_argument('--average-from', dest='average_from', type=float,
                            default=None,
                            help='Start of the time averages of the probes '
@@ -352,6 +359,7 @@ class SpillwayScene(Application):
                                                self.fname)
         self.resume = (None if o.restart_file is None else
                        restart_record(o.restart_file))
+
 
     def make_geometry(self, dp, q, tank_depth):
         """The scene's :class:`geometry.SpillwayGeometry` (no back wall,
@@ -417,6 +425,24 @@ class SpillwayScene(Application):
         buffer feeds exactly rho0 q."""
         return self.q/self.inflow_depth
 
+    def _hydrostatic_density(self, y):
+        """The water's density at height y of the initial pool.
+        Hydrostatic pressure from the top row of water particles, where it
+        equals the air's p_b: with the depth from the pool level the top
+        row would stand 0.5 rho g dp above the air, which pushes a soft air
+        off the surface (measured: a gap of 2.5 dp in 10 ms)."""
+        s = self.scheme
+        surface = self.geometry.water_points()[1].max()
+        return hydrostatic_water_density(s, np.maximum(surface - y, 0.0),
+                                         -s.gy)
+
+    def initial_wall_density(self, x, y):
+        """The walls' density at a start: hydrostatic under the initial
+        pool, rho0 elsewhere."""
+        return np.where(np.asarray(x) <= self.geometry.water_x_end + 1e-12,
+                        self._hydrostatic_density(np.asarray(y)),
+                        self.scheme.rho0_water)
+
     def create_particles(self):
         g, s, dp = self.geometry, self.scheme, self.dp
         hdx, layers = s.hdx, g.layers
@@ -427,15 +453,7 @@ class SpillwayScene(Application):
 
         # the fluid lattice: that of geometry.fluid_points, origin (x0, 0)
         xw, yw = g.water_points()
-        # Hydrostatic pressure from the top row of water particles, where
-        # it equals the air's p_b: with the depth from the pool level the
-        # top row would stand 0.5 rho g dp above the air, which pushes a
-        # soft air off the surface (measured: a gap of 2.5 dp in 10 ms).
-        surface = yw.max()
-
-        def water_rho(y):
-            return hydrostatic_water_density(s, np.maximum(surface - y, 0.0),
-                                             -s.gy)
+        water_rho = self._hydrostatic_density
 
         xf, yf = g.fluid_points()
         in_duct = lid.signed_distance(xf, yf) >= 0.5*dp*(1 - 1e-9)
@@ -496,10 +514,8 @@ class SpillwayScene(Application):
         xs = np.concatenate([xs, xe.ravel(), xl, x_plate])
         ys = np.concatenate([ys, ye.ravel(), yl,
                              np.full(x_plate.size, y_plate)])
-        under_pool = xs <= g.water_x_end + 1e-12
         wall = make_phase('wall', xs, ys, dp=dp, hdx=hdx, rho0=s.rho0_water,
-                          rho=np.where(under_pool, water_rho(ys),
-                                       s.rho0_water))
+                          rho=self.initial_wall_density(xs, ys))
         particles = [water, inlet, outlet, air, air_inlet, air_outlet, wall]
         s.setup_properties(particles)
         for pa in (water, inlet, outlet):
@@ -580,8 +596,14 @@ class SpillwayScene(Application):
             dt_reference=self.scheme.get_timestep())
         self.record = RunRecord(self, self.flow, resume=self.resume)
         if self.options.restart_file is not None and \
-                self.scheme.stores_rates(self.particles):
+                self.scheme.stores_rates(self.particles) and \
+                not self.options.reset_wall_density:
             self.solver.integrator.use_stored_accelerations = True
+        if self.options.reset_wall_density and \
+                self.options.restart_file is not None:
+            wall = dict((pa.name, pa) for pa in self.particles)['wall']
+            wall.rho[:] = self.initial_wall_density(wall.x, wall.y)
+            wall.rho0[:] = wall.rho
         return [guard, self.flow, self.record]
 
     # -- results ----------------------------------------------------------------
@@ -599,6 +621,7 @@ class SpillwayScene(Application):
         p = dict((n, getattr(s, n)) for n in names)
         p.update(q=self.q, air_band=self.air_band,
                  warm_start=bool(self.options.warm_start),
+                 reset_wall_density=bool(self.options.reset_wall_density),
                  air_outlet=self.options.air_outlet,
                  water_outlet=self.options.water_outlet,
                  tank_depth=self.options.tank_depth,
