@@ -419,10 +419,11 @@ def test_tait_eos_and_wall_eos(state):
 
 @pytest.mark.xfail(strict=True, reason='WallTaitEOS resets rho to rho0 '
                    'below it, as PySPH\'s TaitEOSHGCorrection does: a '
-                   'ratchet (docs/scenes.md, Walls); clamping only the '
-                   'pressure lets the walls under the inflow buffer drift '
-                   'down to 60 kg/m^3 in 0.6 s (measured), so the fix needs '
-                   'the inflow buffer\'s back end out of the walls\' reach')
+                   'ratchet (docs/scenes.md, Walls). Clamping only the '
+                   'pressure was tried and rejected: the walls\' continuity '
+                   'density then drifts down without bound where the flow '
+                   'accelerates (measured: -410 kg/m^3 in 1.5 s before a '
+                   'channel\'s brink)')
 def test_wall_eos_does_not_ratchet_the_density(state):
     """A wall particle whose density the continuity equation moves down
     and back up by the same amount (fluid leaving and coming back) ends at
