@@ -318,6 +318,7 @@ class SpillwayScene(Application):
                              % o.tank_depth)
         try:
             self.geometry = self.make_geometry(o.dp, o.q, o.tank_depth)
+            self._surface = None      # of the initial pool, when needed
         except ValueError as exc:
             raise InputError('--tank-depth %g m: %s' % (o.tank_depth, exc))
         dc = self.geometry.dc
@@ -432,9 +433,10 @@ class SpillwayScene(Application):
         row would stand 0.5 rho g dp above the air, which pushes a soft air
         off the surface (measured: a gap of 2.5 dp in 10 ms)."""
         s = self.scheme
-        surface = self.geometry.water_points()[1].max()
-        return hydrostatic_water_density(s, np.maximum(surface - y, 0.0),
-                                         -s.gy)
+        if getattr(self, '_surface', None) is None:
+            self._surface = self.geometry.water_points()[1].max()
+        return hydrostatic_water_density(
+            s, np.maximum(self._surface - y, 0.0), -s.gy)
 
     def initial_wall_density(self, x, y):
         """The walls' density at a start: hydrostatic under the initial
