@@ -142,24 +142,36 @@ class ChengLeverCost(ChengCost):
 
 def write_cost_table(rows, path, problem):
     base = dict((r['name'], r) for r in rows).get('dp0.006')
-    lines = ['<!-- written by studies/accuracy_cost.py (%s); do not edit -->'
-             % problem.__class__.__name__, '',
-             '| case | options | particles | steps per s of flow '
-             '| wall time per s of flow (h) | against dp0.006 '
-             '| particle-steps/s |',
-             '|---|---|---|---|---|---|---|']
-    for r in rows:
-        opts = ' '.join('%s=%s' % kv for kv in r['params'].items())
-        if r['failed']:
-            lines.append('| %s | %s | no results.json (blew up or still '
-                         'running: see its log) | | | | |' % (r['name'], opts))
-            continue
+
+    def cells(r):
         per_s = r['wall_time']/r['t_end']
         ratio = ('%.2f' % (per_s/(base['wall_time']/base['t_end']))
                  if base and not base['failed'] else '-')
-        lines.append('| %s | %s | %d | %.3g | %.2f | %s | %.3g |' % (
-            r['name'], opts, r['particles'], r['steps']/r['t_end'],
-            per_s/3600.0, ratio, r['particle_steps']/r['wall_time']))
+        return ['%d' % r['particles'], '%.3g' % (r['steps']/r['t_end']),
+                '%.2f' % (per_s/3600.0), ratio,
+                '%.3g' % (r['particle_steps']/r['wall_time'])]
+    _write_markdown_table(
+        rows, path, problem, ['particles', 'steps per s of flow',
+                              'wall time per s of flow (h)',
+                              'against dp0.006', 'particle-steps/s'], cells)
+
+
+def _write_markdown_table(rows, path, problem, columns, cells):
+    """One row per case: its name, its options, then ``cells(row)`` under
+    ``columns``; a case without results.json says so."""
+    lines = ['<!-- written by studies/accuracy_cost.py (%s); do not edit -->'
+             % problem.__class__.__name__, '',
+             '| case | options | %s |' % ' | '.join(columns),
+             '|---|---|%s' % ('---|'*len(columns))]
+    for r in rows:
+        opts = ' '.join('%s=%s' % kv for kv in r['params'].items())
+        if r['failed']:
+            body = ['no results.json (blew up or still running: see its '
+                    'log)'] + ['']*(len(columns) - 1)
+        else:
+            body = cells(r)
+        lines.append('| %s | %s | %s |' % (r['name'], opts,
+                                           ' | '.join(body)))
     os.makedirs(os.path.dirname(path), exist_ok=True)
     with open(path, 'w') as f:
         f.write('\n'.join(lines) + '\n')
@@ -194,28 +206,16 @@ def _pct(x):
 
 
 def write_table(rows, path, problem):
-    lines = ['<!-- written by studies/accuracy_cost.py (%s); do not edit -->'
-             % problem.__class__.__name__, '',
-             '| case | options | t (s) | Table 4 mean error | worst point '
-             '| r\'\' error | crest discharge | wall time (s) '
-             '| particle-steps | steps |',
-             '|---|---|---|---|---|---|---|---|---|---|']
-    for r in rows:
-        opts = ' '.join('%s=%s' % kv for kv in r['params'].items())
-        if r['failed']:
-            lines.append('| %s | %s | no results.json (blew up or still '
-                         'running: see its log) | | | | | | | |'
-                         % (r['name'], opts))
-            continue
-        lines.append('| %s | %s | %.3f | %s | %s | %s | %s | %.0f | %.3g '
-                     '| %d |' % (
-                         r['name'], opts, r['t_end'], _pct(r['mean_error']),
-                         _pct(r['worst_error']), _pct(r['r_error']),
-                         _pct(r['crest_error']), r['wall_time'],
-                         r['particle_steps'], r['steps']))
-    os.makedirs(os.path.dirname(path), exist_ok=True)
-    with open(path, 'w') as f:
-        f.write('\n'.join(lines) + '\n')
+    def cells(r):
+        return ['%.3f' % r['t_end'], _pct(r['mean_error']),
+                _pct(r['worst_error']), _pct(r['r_error']),
+                _pct(r['crest_error']), '%.0f' % r['wall_time'],
+                '%.3g' % r['particle_steps'], '%d' % r['steps']]
+    _write_markdown_table(
+        rows, path, problem, ['t (s)', 'Table 4 mean error', 'worst point',
+                              "r'' error", 'crest discharge',
+                              'wall time (s)', 'particle-steps', 'steps'],
+        cells)
 
 
 def plot(rows, path):
