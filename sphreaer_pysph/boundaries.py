@@ -1,11 +1,21 @@
-"""Solid walls: dynamic boundary particles (Section 3 of Wan et al. 2017).
+"""Solid walls: fixed boundary particles (Section 3 of Wan et al. 2017).
 
-The walls are particles fixed in place whose density evolves by the
-continuity equation (4) from the fluids around them (PySPH's
-``ContinuityEquation`` with the wall as destination) and whose pressure
-follows the water's equation of state. The fluids see them through the
-ordinary pressure gradient and artificial viscosity.
+Two ways to give the wall particles a pressure (``--wall-pressure``):
+
+* ``dynamic`` (the paper's, the default): the wall's density evolves by the
+  continuity equation (4) from the fluids around it (PySPH's
+  ``ContinuityEquation`` with the wall as destination) and its pressure
+  follows the water's equation of state (:class:`WallTaitEOS`);
+* ``fluid``: the wall's pressure is extrapolated from the fluids around it
+  at each evaluation, with the hydrostatic term (Adami, Hu & Adams 2012,
+  :class:`WallPressureFromFluid`). It has no memory, so it cannot ratchet
+  (docs/scenes.md, Walls).
+
+The fluids see the walls through the ordinary pressure gradient and
+artificial viscosity.
 """
+from pysph.sph.equation import Equation
+
 from .eos import TaitEOSBackground
 from .integrator import VerletStep
 
@@ -43,3 +53,65 @@ class WallStep(VerletStep):
 
     def stage2(self, d_idx):
         pass
+
+
+class WallPressureFromFluid(Equation):
+    r"""**Wall pressure extrapolated from the fluids** (Adami, Hu & Adams,
+    J. Comput. Phys. 231 (2012) 7057, eqs. 27-28), for fixed walls
+
+    .. math::
+
+        p_w = \frac{\sum_f p_f W_{wf} + \mathbf{g}\cdot
+              \sum_f \rho_f \mathbf{r}_{wf} W_{wf}}{\sum_f W_{wf}},
+        \qquad
+        \rho_w = \rho_0\left(\frac{p_w - p_b}{B} + 1\right)^{1/\gamma}
+
+    over the fluid neighbours f of both phases (the pressure is continuous
+    across the interface, the hydrostatic term takes each fluid's own
+    density), with the water's eq. (10) inverted for the density, so that
+    the wall's volume :math:`m_w/\rho_w` and sound speed follow its
+    pressure. PySPH's ``SolidWallPressureBC`` without the background
+    pressure and for moving walls; the walls here do not move. A wall
+    particle with no fluid neighbour is set to rest at :math:`p_b`.
+    """
+
+    def __init__(self, dest, sources, rho0, B, gamma, p_b=0.0, gx=0.0,
+                 gy=0.0, gz=0.0):
+        r"""
+        Parameters
+        ----------
+        rho0, B, gamma, p_b : float
+            the water's eq. (10): rest density (kg/m^3), reference and
+            background pressures (Pa), exponent
+        gx, gy, gz : float
+            gravity (m/s^2)
+        """
+        self.rho0 = rho0
+        self.B = B
+        self.gamma = gamma
+        self.p_b = p_b
+        self.c0 = (gamma*B/rho0)**0.5
+        self.gx = gx
+        self.gy = gy
+        self.gz = gz
+        super(WallPressureFromFluid, self).__init__(dest, sources)
+
+    def initialize(self, d_idx, d_p, d_wij):
+        d_p[d_idx] = 0.0
+        d_wij[d_idx] = 0.0
+
+    def loop(self, d_idx, s_idx, d_p, d_wij, s_p, s_rho, WIJ, XIJ):
+        gdotxij = self.gx*XIJ[0] + self.gy*XIJ[1] + self.gz*XIJ[2]
+        d_p[d_idx] += (s_p[s_idx] + s_rho[s_idx]*gdotxij)*WIJ
+        d_wij[d_idx] += WIJ
+
+    def post_loop(self, d_idx, d_p, d_wij, d_rho, d_cs):
+        if d_wij[d_idx] > 1e-12:
+            d_p[d_idx] = d_p[d_idx]/d_wij[d_idx]
+        else:
+            d_p[d_idx] = self.p_b
+        # The inverse of eq. (10) needs a positive base; a tension of B
+        # (175 kPa in the paper's water) is far beyond any flow here.
+        ratio = max((d_p[d_idx] - self.p_b)/self.B + 1.0, 0.1)
+        d_rho[d_idx] = self.rho0*pow(ratio, 1.0/self.gamma)
+        d_cs[d_idx] = self.c0*pow(ratio, 0.5*(self.gamma - 1.0)/self.gamma)

@@ -2,7 +2,7 @@
 from pysph.sph.equation import Group
 from pysph.sph.scheme import Scheme, add_bool_argument
 
-from .boundaries import WallStep, WallTaitEOS
+from .boundaries import WallPressureFromFluid, WallStep, WallTaitEOS
 from .errors import InputError
 from .eos import TaitEOSBackground
 from .inflow import BufferStep
@@ -15,6 +15,7 @@ from .oxygen import (DOAdvection, DODiffusion, FluidNeighbourCount,
 from .timestep import TimeStepCriteria
 
 WATER_CONTINUITY = ('all', 'water-walls')
+WALL_PRESSURES = ('dynamic', 'fluid')
 PRESSURE_FORMS = {'two-phase': PressureGradientTwoPhase,
                   'single-phase': PressureGradientSinglePhase}
 
@@ -24,6 +25,9 @@ HYDRO_PROPS = ['x', 'y', 'z', 'u', 'v', 'w', 'm', 'h', 'rho', 'p', 'cs',
                'tag']
 WALL_PROPS = ['x', 'y', 'z', 'u', 'v', 'w', 'm', 'h', 'rho', 'rho0', 'p',
               'cs', 'arho', 'verlet_step', 'gid', 'pid', 'tag']
+# Walls extrapolated from the fluid: no density history, the kernel sum.
+FLUID_WALL_PROPS = ['x', 'y', 'z', 'u', 'v', 'w', 'm', 'h', 'rho', 'p',
+                    'cs', 'wij', 'gid', 'pid', 'tag']
 DO_PROPS = ['C', 'aC', 'S_C', 'n_fluid', 'n_air', 'dt_visc']
 OUTPUT_PROPS = ['x', 'y', 'u', 'v', 'rho', 'p', 'm', 'h', 'pid', 'gid', 'tag']
 # The Verlet history and the rates of the last evaluation, which the next
@@ -62,7 +66,7 @@ class ReaerationScheme(Scheme):
                  alpha_c=None, alpha=0.1, alpha_air=None, beta=0.0,
                  xsph_eps=0.3,
                  gx=0.0, gy=-9.8, gz=0.0, pressure_form='two-phase',
-                 water_continuity='all',
+                 water_continuity='all', wall_pressure='dynamic',
                  air_phase=True, oxygen=True, hydrodynamics=True,
                  D_mol=2.0e-9, Cs=10.48, theta=0.2, sigma_t=1.0,
                  sigma_K=None,
@@ -121,6 +125,12 @@ class ReaerationScheme(Scheme):
             c_w): a softer air than the paper's (c_air = 13.5 c_w) is then
             unstable at its own CFL step (docs/theory.md, reading 19). 'water-walls' removes that
             coupling so that the air's sound speed can be lowered.
+        wall_pressure : str
+            the walls' pressure: 'dynamic' (the paper's dynamic boundary
+            particles: continuity density, water's EOS, kept at or above
+            rho0) or 'fluid' (extrapolated from the fluids at each
+            evaluation, Adami et al. 2012; no density history, so no
+            ratchet: docs/scenes.md, Walls)
         air_phase, oxygen, hydrodynamics : bool
             physics switches
         D_mol : float
@@ -163,6 +173,7 @@ class ReaerationScheme(Scheme):
         self.gz = gz
         self.pressure_form = pressure_form
         self.water_continuity = water_continuity
+        self.wall_pressure = wall_pressure
         self.air_phase = air_phase
         self.oxygen = oxygen
         self.hydrodynamics = hydrodynamics
@@ -243,6 +254,9 @@ class ReaerationScheme(Scheme):
         if self.water_continuity not in WATER_CONTINUITY:
             raise InputError('water_continuity must be one of %s, got %r' % (
                 WATER_CONTINUITY, self.water_continuity))
+        if self.wall_pressure not in WALL_PRESSURES:
+            raise InputError('wall_pressure must be one of %s, got %r' % (
+                WALL_PRESSURES, self.wall_pressure))
         if self.pressure_form not in PRESSURE_FORMS:
             raise InputError('pressure_form must be one of %s, got %r' % (
                 sorted(PRESSURE_FORMS), self.pressure_form))
@@ -283,6 +297,12 @@ class ReaerationScheme(Scheme):
         group.add_argument('--water-continuity', dest='water_continuity',
                            choices=WATER_CONTINUITY, default=None,
                            help="Sources of the water's continuity equation.")
+        group.add_argument('--wall-pressure', dest='wall_pressure',
+                           choices=WALL_PRESSURES, default=None,
+                           help="The walls' pressure: 'dynamic' from their "
+                           "continuity density (the paper's), 'fluid' "
+                           "extrapolated from the fluids (Adami et al. "
+                           "2012).")
         add_bool_argument(group, 'air-phase', dest='air_phase', default=None,
                           help='Simulate the air phase.')
         add_bool_argument(group, 'oxygen', dest='oxygen', default=None,
@@ -310,7 +330,8 @@ class ReaerationScheme(Scheme):
     def consume_user_options(self, options):
         names = ['alpha', 'alpha_air', 'beta', 'xsph_eps', 'c0_water',
                  'c0_air', 'p_b',
-                 'alpha_c', 'pressure_form', 'water_continuity', 'air_phase',
+                 'alpha_c', 'pressure_form', 'water_continuity', 'wall_pressure',
+                 'air_phase',
                  'oxygen', 'hydrodynamics', 'turbulent_diffusion', 'D_mol',
                  'Cs', 'theta', 'sigma_K']
         data = dict((name, self._smart_getattr(options, name))
@@ -353,8 +374,10 @@ class ReaerationScheme(Scheme):
             for name in self.fluids:
                 with_do = self.oxygen and name == self.water
                 steppers[name] = FluidDOStep() if with_do else FluidStep()
-            for name in self.solids:
-                steppers[name] = WallStep()
+            if self.wall_pressure == 'dynamic':
+                # Walls extrapolated from the fluid have nothing to step.
+                for name in self.solids:
+                    steppers[name] = WallStep()
             for name in self.buffers:
                 steppers[name] = BufferStep()
         else:
@@ -391,17 +414,27 @@ class ReaerationScheme(Scheme):
                 eos.append(TaitEOSBackground(
                     name, None, rho0=self.rho0_air, B=self.B_air,
                     gamma=self.gamma_air, p_b=self.background_pressure))
-            for name in solids:
-                eos.append(WallTaitEOS(
-                    name, None, rho0=self.rho0_water, B=self.B,
-                    gamma=self.gamma_water, p_b=self.background_pressure))
+            if self.wall_pressure == 'dynamic':
+                for name in solids:
+                    eos.append(WallTaitEOS(
+                        name, None, rho0=self.rho0_water, B=self.B,
+                        gamma=self.gamma_water, p_b=self.background_pressure))
         groups.append(Group(equations=eos, real=False))
+        if self.hydrodynamics and solids and self.wall_pressure == 'fluid':
+            # After the fluids' pressures, before any force uses the walls'.
+            groups.append(Group(equations=[
+                WallPressureFromFluid(
+                    name, fluid_sources, rho0=self.rho0_water, B=self.B,
+                    gamma=self.gamma_water, p_b=self.background_pressure,
+                    gx=self.gx, gy=self.gy, gz=self.gz)
+                for name in solids], real=False))
 
         pairwise = []
         if self.hydrodynamics:
-            for name in solids:
-                pairwise.append(ContinuityEquation(dest=name,
-                                                   sources=fluid_sources))
+            if self.wall_pressure == 'dynamic':
+                for name in solids:
+                    pairwise.append(ContinuityEquation(
+                        dest=name, sources=fluid_sources))
             pressure_gradient = PRESSURE_FORMS[self.pressure_form]
             for name in fluids:
                 pairwise.extend([
@@ -463,7 +496,11 @@ class ReaerationScheme(Scheme):
     def required_properties(self, name):
         """The properties the built equations and steps need on an array."""
         if name in self.solids:
-            return list(WALL_PROPS) if self.hydrodynamics else []
+            if not self.hydrodynamics:
+                return []
+            if self.wall_pressure == 'fluid':
+                return list(FLUID_WALL_PROPS)
+            return list(WALL_PROPS)
         props = list(HYDRO_PROPS)
         if name in self.waters and self.oxygen:
             props += DO_PROPS

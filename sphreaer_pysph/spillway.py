@@ -355,6 +355,10 @@ class SpillwayScene(Application):
                 0 <= o.average_from < self.final_time:
             raise InputError('--average-from must be in [0, tf = %g), got %r'
                              % (self.final_time, o.average_from))
+        if o.reset_wall_density and self.scheme.wall_pressure != 'dynamic':
+            raise InputError('--reset-wall-density resets the continuity '
+                             'density of --wall-pressure dynamic; walls '
+                             'extrapolated from the fluid have none')
         if o.continue_run and o.restart_file is None:
             o.restart_file = last_restart_file(self.output_dir,
                                                self.fname)
@@ -616,6 +620,7 @@ class SpillwayScene(Application):
                  'gamma_air', 'c0_water', 'c_air', 'B', 'B_air',
                  'background_pressure', 'cohesion', 'alpha', 'alpha_air',
                  'beta', 'xsph_eps', 'pressure_form', 'water_continuity',
+                 'wall_pressure',
                  'air_phase', 'oxygen',
                  'hydrodynamics', 'D_mol', 'Cs', 'theta', 'sigma_t',
                  'schmidt_K',

@@ -1,4 +1,4 @@
-"""Which term drives or brakes the water: the momentum balance of an output
+r"""Which term drives or brakes the water: the momentum balance of an output
 file, term by term and source by source.
 
 For the water particles of a spillway output in a range of x, each pairwise
@@ -9,6 +9,16 @@ air, the walls, the water and their buffers), and projected on the chute's
 downslope direction; gravity's share is ``g sin(angle)``. The means, over
 all the water in the range and over its moving part (downslope speed above
 ``moving``), say where a slowdown comes from (docs/validation.md).
+
+The pressure term of one source group alone is misleading: in
+:math:`-\sum_j m_j (p_i + p_j)/(\rho_i\rho_j)\nabla W_{ij}` the part
+:math:`2 p_i \sum_j V_j \nabla W_{ij}` vanishes only over a full, even
+kernel support, so where the support is shared between the walls, the water
+and the air each group's share is of order :math:`p_i/(\rho_i h)` (tens of
+m/s^2 at p_b = 3,500 Pa) and the shares cancel. The balance therefore also
+gives each group's *pressure difference*, with :math:`p_j - p_i` in place
+of :math:`p_i + p_j` (what a pressure field pushes with), the *support
+deficit* (the rest, from all groups together) and the total.
 
     python -m sphreaer_pysph.term_balance OUTPUT_FILE [--x-from X0]
         [--x-to X1] [--angle DEG] [--moving U]
@@ -65,6 +75,22 @@ def _set_sound_speeds(arrays, parameters):
         pa.cs[:] = c0*(pa.rho/rho0)**(0.5*(gamma - 1.0))
 
 
+class PressureDifference(Equation):
+    r"""The pressure gradient of the two-phase form with :math:`p_j - p_i`
+    for :math:`p_i + p_j`,
+    :math:`-\sum_j m_j (p_j - p_i)/(\rho_i\rho_j)\nabla_i W_{ij}`: the
+    share of one source group that does not depend on how full the kernel
+    support is (a diagnostic, not a term of the model)."""
+
+    def loop(self, d_idx, s_idx, d_rho, d_p, d_au, d_av, d_aw,
+             s_m, s_rho, s_p, DWIJ):
+        tmp = -s_m[s_idx]*(s_p[s_idx] - d_p[d_idx]) / (
+            d_rho[d_idx]*s_rho[s_idx])
+        d_au[d_idx] += tmp*DWIJ[0]
+        d_av[d_idx] += tmp*DWIJ[1]
+        d_aw[d_idx] += tmp*DWIJ[2]
+
+
 class StoreAcceleration(Equation):
     """Zeroes the acceleration before its group's terms and copies what
     they summed into slot ``slot`` of the strided ``tb_a`` (2 components
@@ -93,7 +119,8 @@ class StoreAcceleration(Equation):
 def accelerations(arrays, parameters, dest='water'):
     """Acceleration (ax, ay) of each particle of ``dest`` from each term and
     source group: a dict (term, group) -> (ax, ay), with term 'pressure'
-    or 'viscosity'. ``arrays`` maps names to ParticleArrays (changed: cs is
+    'pressure difference' (:class:`PressureDifference`) or 'viscosity'.
+    ``arrays`` maps names to ParticleArrays (changed: cs is
     set, au/av/aw overwritten, tb_a added to dest); ``parameters`` as in
     results.json."""
     from pysph.sph.equation import Group
@@ -118,6 +145,8 @@ def accelerations(arrays, parameters, dest='water'):
             continue
         pairs.append((('pressure', group),
                       PressureGradientTwoPhase(dest, sources)))
+        pairs.append((('pressure difference', group),
+                       PressureDifference(dest, sources)))
         pairs.append((('viscosity', group), MonaghanArtificialViscosity(
             dest, sources, alpha=parameters['alpha'],
             beta=parameters.get('beta', 0.0))))
@@ -140,7 +169,9 @@ def balance(arrays, parameters, x_from, x_to, angle, moving=0.3,
             gravity=9.81):
     """Mean downslope acceleration (m/s^2) of the water in x_from <= x <
     x_to, per term and source group, over all of it ('all') and over its
-    moving part ('moving'), with the counts and mean speeds."""
+    moving part ('moving'), with the counts and mean speeds. Besides the
+    rows '<term> from <group>': 'pressure from all sources' and 'pressure
+    support deficit' (that total less the groups' pressure differences)."""
     a = np.radians(angle)
     tx, ty = np.cos(a), -np.sin(a)
     w = arrays['water']
@@ -148,7 +179,13 @@ def balance(arrays, parameters, x_from, x_to, angle, moving=0.3,
     inside = (w.x >= x_from) & (w.x < x_to)
     fast = inside & (along > moving)
     acc = accelerations(arrays, parameters)
-    rows = dict(('%s from %s' % key, (
+    groups = [g for t, g in acc if t == 'pressure']
+    total = [sum(acc[('pressure', g)][k] for g in groups) for k in (0, 1)]
+    acc[('pressure', 'all sources')] = tuple(total)
+    acc[('pressure support deficit', None)] = tuple(
+        total[k] - sum(acc[('pressure difference', g)][k] for g in groups)
+        for k in (0, 1))
+    rows = dict((key[0] if key[1] is None else '%s from %s' % key, (
         float(np.mean(ax[inside]*tx + ay[inside]*ty)) if inside.any()
         else None,
         float(np.mean(ax[fast]*tx + ay[fast]*ty)) if fast.any() else None))
@@ -195,11 +232,11 @@ def main(argv=None):
           'downslope speed %.2f m/s; moving (> %g m/s): %d at %.2f m/s'
           % (data['solver_data']['t'], x0, x1, b['n'], b['speed'] or 0.0,
              o.moving, b['n_moving'], b['speed_moving'] or 0.0))
-    print('%-24s %10s %10s   (m/s^2, downslope)' % ('term', 'all',
+    print('%-32s %10s %10s   (m/s^2, downslope)' % ('term', 'all',
                                                      'moving'))
-    print('%-24s %10.2f %10.2f' % ('gravity', b['gravity'], b['gravity']))
+    print('%-32s %10.2f %10.2f' % ('gravity', b['gravity'], b['gravity']))
     for name, (mean, fast) in b['terms'].items():
-        print('%-24s %10.2f %10s' % (name, mean, '-' if fast is None
+        print('%-32s %10.2f %10s' % (name, mean, '-' if fast is None
                                      else '%.2f' % fast))
     return 0
 

@@ -23,7 +23,7 @@ from pysph.base.utils import get_particle_array
 from pysph.sph.equation import Group
 from pysph.tools.sph_evaluator import SPHEvaluator
 
-from sphreaer_pysph.boundaries import WallTaitEOS
+from sphreaer_pysph.boundaries import WallPressureFromFluid, WallTaitEOS
 from sphreaer_pysph.eos import TaitEOSBackground
 from sphreaer_pysph.momentum import (
     BodyForce, Cohesion, ContinuityEquation, MonaghanArtificialViscosity,
@@ -33,7 +33,7 @@ from sphreaer_pysph.oxygen import (
     DOAdvection, DODiffusion, FluidNeighbourCount, InterfacialSource,
 )
 from sphreaer_pysph.scheme import (
-    DO_PROPS, HYDRO_PROPS, WALL_PROPS, ReaerationScheme,
+    DO_PROPS, FLUID_WALL_PROPS, HYDRO_PROPS, WALL_PROPS, ReaerationScheme,
 )
 from sphreaer_pysph.timestep import TimeStepCriteria
 
@@ -215,6 +215,22 @@ def ref_tait(rho, rho0, gamma, clamp=False):
     p = B*((rho/rho0)**gamma - 1.0) + P_B
     c = np.sqrt(gamma*B/rho0)*(rho/rho0)**((gamma - 1.0)/2.0)
     return rho, p, c
+
+
+def ref_wall_from_fluid(state, gx, gy):
+    """Adami et al. (2012) eqs. (27)-(28) for fixed walls over both fluids:
+    p_w = sum_f (p_f + rho_f g . x_wf) W_wf / sum_f W_wf, then the water's
+    eq. (10) inverted for rho_w, and c_w from rho_w."""
+    P = pairs(state, 'wall', FLUIDS)
+    s = P['s']
+    gdotx = gx*P['xij'] + gy*P['yij']
+    wsum = np.sum(P['W'], axis=1)
+    p = np.sum((s['p'][None, :] + s['rho'][None, :]*gdotx)*P['W'],
+               axis=1)/np.where(wsum > 0, wsum, 1.0)
+    p = np.where(wsum > 0, p, P_B)     # out of every fluid's reach
+    rho = RHO_W*((p - P_B)/B + 1.0)**(1.0/GAMMA_W)
+    c = np.sqrt(GAMMA_W*B/RHO_W)*(rho/RHO_W)**((GAMMA_W - 1.0)/2.0)
+    return rho, p, c, wsum
 
 
 def ref_continuity(state, dest, sources):
@@ -448,6 +464,38 @@ def test_wall_eos_does_not_ratchet_the_density(state):
             assert np.allclose(rho, RHO_W + 5.0)
         else:
             assert np.allclose(rho, RHO_W, rtol=0, atol=1e-9)
+
+
+def test_wall_pressure_from_fluid(state):
+    """WallPressureFromFluid: the fluids' pressure and hydrostatic term
+    extrapolated to the wall (Adami et al. 2012), density and sound speed
+    from the inverted eq. (10); a wall particle out of every fluid's reach
+    rests at p_b."""
+    gx, gy = 0.3, -9.8
+    arrays = make_arrays(state)
+    wall = arrays['wall']
+    wall.add_property('wij')
+    wall.p[:] = -1.0      # garbage that must be overwritten
+    wall.rho[:] = -1.0
+    far = np.argmax(wall.x)    # one moved far away from everything
+    wall.x[far] = wall.x[far] + 1.0
+    st = {n: dict(d) for n, d in state.items()}
+    st['wall']['x'] = get(wall, 'x')
+    evaluate(arrays, [Group(equations=[WallPressureFromFluid(
+        'wall', list(FLUIDS), rho0=RHO_W, B=B, gamma=GAMMA_W, p_b=P_B,
+        gx=gx, gy=gy)], real=False)])
+    rho, p, c, wsum = ref_wall_from_fluid(st, gx, gy)
+    near = wsum > 0
+    assert not near[far] and np.sum(near) > len(near)//2
+    assert_close(get(wall, 'p'), p, 'wall p')
+    assert_close(get(wall, 'rho'), rho, 'wall rho')
+    assert_close(get(wall, 'cs'), c, 'wall cs')
+    assert np.all(p[~near] == P_B) and np.all(rho[~near] == RHO_W)
+    # the hydrostatic term matters: under the water the wall is at a
+    # higher pressure than the mean of its fluid neighbours
+    below = near & (st['wall']['y'] < 0.0) & (st['wall']['x'] > 0.0)
+    mean_p = (ref_wall_from_fluid(st, 0.0, 0.0)[1])
+    assert np.all(p[below] > mean_p[below])
 
 
 def test_continuity_viscosity_xsph_timestep(state):
@@ -698,6 +746,37 @@ def test_whole_scheme(state):
     assert_close(get(arrays['water'], 'dt_visc'),
                  np.where(n_air > 0, np.maximum(dt_diff, hKAt), dt_diff),
                  'water dt_visc')
+
+
+def test_whole_scheme_with_walls_from_the_fluid(state):
+    """--wall-pressure fluid: the walls carry no continuity density (no
+    arho, rho0, verlet_step), their p, rho and c are extrapolated after the
+    fluids' EOS, and the fluids' forces use those values."""
+    scheme = ReaerationScheme(water='water', air='air', solids=['wall'],
+                              dim=2, dp=DP, wall_pressure='fluid')
+    arrays = _scheme_arrays(state, scheme)
+    wall = arrays['wall']
+    assert set(FLUID_WALL_PROPS) <= set(wall.properties)
+    for prop in ('arho', 'rho0', 'verlet_step'):
+        assert prop not in wall.properties
+    evaluate(arrays, scheme.get_equations())
+    st = _eos_state(state)
+    st['wall']['rho'], st['wall']['p'], st['wall']['cs'], _ = \
+        ref_wall_from_fluid(st, scheme.gx, scheme.gy)
+    assert_close(get(wall, 'p'), st['wall']['p'], 'wall p')
+    for name in FLUIDS:
+        pu, pv = ref_pressure_two_phase(st, name, ALL)
+        vu, vv = ref_viscosity(st, name, ALL, scheme.alpha, scheme.beta)
+        au, av = scheme.gx + pu + vu, scheme.gy + pv + vv
+        if name == 'air':
+            cu, cv = ref_cohesion(st, 'air', ['air'], scheme.cohesion)
+            au, av = au + cu, av + cv
+        assert_close(get(arrays[name], 'au'), au, name + ' au')
+        assert_close(get(arrays[name], 'av'), av, name + ' av')
+        assert_close(get(arrays[name], 'arho'), ref_continuity(st, name, ALL),
+                     name + ' arho')
+    integrator = scheme.configure_solver() or scheme.solver.integrator
+    assert 'wall' not in integrator.steppers
 
 
 def test_frozen_scheme_does_not_accumulate_aC(state):

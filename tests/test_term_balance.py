@@ -64,3 +64,37 @@ def test_walls_brake_moving_water_only():
     assert moving['n_moving'] == moving['n'] > 0
     assert still['n_moving'] == 0
     assert moving['gravity'] == pytest.approx(0.0)
+
+
+def test_pressure_difference_and_support_deficit():
+    """Under a uniform pressure every group's pressure difference is zero,
+    while each group's share of the two-phase form is not (at p = 3,500 Pa
+    next to the wall and the air, tens of m/s^2) and all of the total is
+    support deficit. Under a linear pressure p = p0 - G x the water well
+    inside (full, even support) feels G/rho from the differences, within
+    the lattice's 5 % (dp = 0.01)."""
+    arrays = _scene(0.0)
+    for pa in arrays.values():
+        pa.p[:] = 3500.0
+        pa.x[:] = np.round(pa.x/0.01 - 0.5)*0.01 + 0.005   # the lattice back
+    acc = accelerations(arrays, PARAMS)
+    for g in ('air', 'walls', 'water'):
+        for k in (0, 1):
+            assert np.all(acc[('pressure difference', g)][k] == 0.0)
+    # the walls' share pushes the water up, off the floor
+    assert np.mean(acc[('pressure', 'walls')][1]) > 10.0
+    t = balance(arrays, PARAMS, 0.0, 0.2, angle=90.0)['terms']   # along -y
+    assert t['pressure support deficit'][0] == pytest.approx(
+        t['pressure from all sources'][0], rel=1e-12)
+
+    G = 2.0e4     # Pa/m along x
+    for pa in arrays.values():
+        pa.p[:] = 3500.0 - G*pa.x
+        pa.rho[:] = 1000.0 if pa.name != 'air' else 1.09
+    acc = accelerations(arrays, PARAMS)
+    w = arrays['water']
+    inner = (w.x > 0.05) & (w.x < 0.15) & (w.y > 0.012) & (w.y < 0.018)
+    assert inner.sum() >= 5
+    ax = sum(acc[('pressure difference', g)][0] for g in
+             ('air', 'walls', 'water'))
+    assert np.allclose(ax[inner], G/1000.0, rtol=0.05)
