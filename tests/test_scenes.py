@@ -35,6 +35,8 @@ def sphreaer(*args, timeout=900):
     ('cheng_spillway', ['--air-band', '0.6'], '--air-band'),
     ('cheng_spillway', ['--air-inflow-speed', '-1'], '--air-inflow-speed'),
     ('cheng_spillway', ['--average-from', '5'], '--average-from'),
+    ('cheng_spillway', ['--wall-pressure', 'fluid', '--reset-wall-density'],
+     '--reset-wall-density'),
 ])
 def test_bad_input_one_line_before_compiling(tmp_path, name, args, word):
     out = tmp_path/'out'
@@ -43,6 +45,17 @@ def test_bad_input_one_line_before_compiling(tmp_path, name, args, word):
     lines = [l for l in proc.stderr.strip().splitlines() if l]
     assert len(lines) == 1 and word in lines[0], proc.stderr
     assert not list(out.glob('*.hdf5'))
+
+
+def test_unknown_choice_is_argparse_error(tmp_path):
+    """An unknown choice of a scheme option: argparse's usage line and one
+    error line naming the option and the choices, status 2."""
+    proc = sphreaer('run', 'cheng_spillway', '-d', tmp_path/'out',
+                    '--wall-pressure', 'ghost', timeout=120)
+    assert proc.returncode == 2, proc.stderr
+    last = proc.stderr.strip().splitlines()[-1]
+    assert '--wall-pressure' in last and "'fluid'" in last
+    assert 'Traceback' not in proc.stderr
 
 
 def test_unwritable_output_folder(tmp_path):

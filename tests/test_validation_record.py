@@ -86,6 +86,9 @@ def test_record_command_reproduces_its_parameters(path):
     now = app.parameters()
     for key, kind in outlets.items():
         assert now[key] == kind, key
+    # every record so far predates --wall-pressure: the paper's walls
+    assert now['wall_pressure'] == rec['parameters'].get('wall_pressure',
+                                                         'dynamic')
     for key in ('dp', 'c0_water', 'c_air', 'background_pressure', 'alpha',
                 'theta', 'water_continuity', 'pressure_form', 'q',
                 'air_band', 'warm_start', 'Cs', 'Cu', 'schmidt_K'):
