@@ -49,6 +49,26 @@ def test_two_phase_tank_at_rest(tmp_path):
         assert h['lowest_air'] > surface0
 
 
+def test_tank_with_walls_from_the_fluid(tmp_path):
+    """--wall-pressure fluid (Adami et al. 2012) holds the same tank, less
+    well: measured 0.092 m/s of water at most (a creep up the wall at the
+    contact line from t = 0.4 s), 1.62 and 0.43 m/s of air, the surface
+    within 0.06 dp. Bounds set after that measurement, at about 1.5 times
+    it (docs/scenes.md): water below 0.15 m/s, air as in the test above,
+    the surface within dp/2 and no air below it."""
+    app, files = run_tank(tmp_path, '--tf-tank', '0.5',
+                          '--wall-pressure', 'fluid')
+    history = tank_history(app, files)
+    assert history[-1]['t'] == pytest.approx(0.5)
+    assert max(h['water'] for h in history) < 0.15
+    assert max(h['air'] for h in history) < 2.0
+    assert max(h['air'] for h in history if h['t'] > 0.25) < 0.5
+    surface0 = history[0]['surface']
+    for h in history:
+        assert abs(h['surface'] - surface0) < 0.5*app.dp
+        assert h['lowest_air'] > surface0
+
+
 def test_single_phase_form_fails_the_tank(tmp_path):
     """The printed form p_i/rho_i^2 + p_j/rho_j^2 does not hold the
     interface: it blows up (caught by the guard) or moves the particles far
