@@ -339,18 +339,20 @@ def test_blow_up_on_one_rank_stops_every_rank(tmp_path):
 # ---------------------------------------------------------------------------
 # A spillway scene on 2 ranks: both phases' inflow and outlet buffers.
 
-def test_cheng_scene_on_two_ranks(tmp_path):
+@pytest.mark.parametrize('walls', ['dynamic', 'fluid'])
+def test_cheng_scene_on_two_ranks(tmp_path, walls):
     """The Cheng scene (dp = 0.008, 3 ms: warm-started water reaches the
     outlet, air leaves there) on 2 ranks against 1: the same particles per
     array, the same water and air mass and DO content (1e-8), the mass
     budgets of both phases closed, and the outlet particles moving along
     the floor (v = 0), which they only do if the new ones are found among
-    the ghosts correctly."""
+    the ghosts correctly. Both wall pressures: 'fluid' extrapolates on the
+    ghost walls too (docs/scenes.md)."""
     if not os.path.exists(SCRIPT):
         pytest.skip('console script %s not installed' % SCRIPT)
     from pysph.solver.utils import get_files, load
     args = ['run', 'cheng_spillway', '--dp', '0.008', '--tf', '0.003',
-            '--output-interval', '0.001', '-q']
+            '--output-interval', '0.001', '-q', '--wall-pressure', walls]
     out = {}
     for ranks in (1, RANKS):
         d = tmp_path/('r%d' % ranks)
@@ -360,7 +362,9 @@ def test_cheng_scene_on_two_ranks(tmp_path):
         last = load(get_files(str(d))[-1])['arrays']
         out[ranks] = (res, dict((n, (pa.get_number_of_particles(),
                                      float(np.sum(pa.m)),
-                                     pa.v.copy() if n == 'outlet' else None,
+                                     pa.v.copy() if n == 'outlet' else
+                                     pa.p[np.argsort(pa.gid)]
+                                     if n == 'wall' else None,
                                      float(np.sum(pa.m*pa.C/pa.rho))
                                      if 'C' in pa.properties else 0.0))
                                 for n, pa in last.items()))
@@ -384,6 +388,11 @@ def test_cheng_scene_on_two_ranks(tmp_path):
             assert v2 == pytest.approx(v1, rel=rel, abs=1e-12), (phase, k)
     assert a1['outlet'][0] > 0 and a1['air_outlet'][0] > 0
     assert np.all(a2['outlet'][2] == 0.0)
+    # The walls' pressure of both runs, wall particle by wall particle:
+    # measured 0.12 Pa apart at most with 'fluid' (range -1.1e4..2.2e4 Pa,
+    # the round-off of two runs in this flow); a ghost wall missing fluid
+    # neighbours would be off by the pressure itself.
+    assert np.abs(a2['wall'][2] - a1['wall'][2]).max() < 10.0
     for r in (r1, r2):
         for phase in ('water', 'air'):
             assert abs(r['budgets'][phase]['closure']) < 1e-9

@@ -115,6 +115,56 @@ def test_steady_record_discharge_over_the_crest():
     assert abs(rec['discharge']['crest_error']) <= 0.05
 
 
+#: The two-phase Cheng runs with the walls' pressure from the fluid and
+#: alpha = 0.01 (air 0.1), the first whose film kept moving (0.94 m/s over
+#: 0.1-0.2 s at dp = 0.006, docs/validation.md). The checks below were
+#: written on 2026-12-13 while the dp = 0.006 run was at 0.2 s and the
+#: dp = 0.008 one had just started (commit "pre-register ..."): the bounds
+#: of the crest check above, the outflow's of the Chanson checks, and the
+#: order of Table 4's experiment.
+FLUID_WALLS = [os.path.join(HERE, '..', 'docs', 'validation',
+                            'cheng_dp%s_fluid_walls_1s.json' % dp)
+               for dp in ('006', '008')]
+
+
+@pytest.mark.parametrize('path', FLUID_WALLS,
+                         ids=[os.path.basename(p) for p in FLUID_WALLS])
+def test_fluid_walls_record_reaches_q(path):
+    """Averaged over t = 0.8-1.0 s of a 1 s run: the discharge over the
+    crest and the outflow within 5 % of q, both phases' budgets closed."""
+    if not os.path.exists(path):
+        pytest.skip('%s is not committed (the run has not reached 1 s)'
+                    % os.path.basename(path))
+    with open(path) as f:
+        rec = json.load(f)
+    p = rec['parameters']
+    assert (p['wall_pressure'], p['alpha'], p['alpha_air'],
+            p['air_phase']) == ('fluid', 0.01, 0.1, True)
+    assert rec['t_end'] == pytest.approx(1.0)
+    assert rec['averaging']['t_from'] >= 0.8 - 1e-9
+    for phase in ('water', 'air'):
+        assert abs(rec['budgets'][phase]['closure']) < 1e-9
+    assert abs(rec['discharge']['crest_error']) <= 0.05
+    assert abs(rec['discharge']['outflow_error']) <= 0.05
+
+
+@pytest.mark.parametrize('path', FLUID_WALLS,
+                         ids=[os.path.basename(p) for p in FLUID_WALLS])
+def test_fluid_walls_record_do_rises_down_the_chute(path):
+    """Over the same window the time-averaged DO does not fall from point
+    2 to point 7 (as in Table 4's experiment)."""
+    if not os.path.exists(path):
+        pytest.skip('%s is not committed (the run has not reached 1 s)'
+                    % os.path.basename(path))
+    with open(path) as f:
+        rec = json.load(f)
+    do = [pt['do'] for pt in sorted(rec['points'],
+                                    key=lambda q: q['number'])
+          if pt['number'] >= 2]
+    assert len(do) == 6
+    assert all(b >= a for a, b in zip(do, do[1:])), do
+
+
 WATER_ONLY = os.path.join(HERE, '..', 'docs', 'validation', 'boundaries',
                           'cheng_dp006_water_only.json')
 
