@@ -330,8 +330,8 @@ class ReaerationScheme(Scheme):
     def consume_user_options(self, options):
         names = ['alpha', 'alpha_air', 'beta', 'xsph_eps', 'c0_water',
                  'c0_air', 'p_b',
-                 'alpha_c', 'pressure_form', 'water_continuity', 'wall_pressure',
-                 'air_phase',
+                 'alpha_c', 'pressure_form', 'water_continuity',
+                 'wall_pressure', 'air_phase',
                  'oxygen', 'hydrodynamics', 'turbulent_diffusion', 'D_mol',
                  'Cs', 'theta', 'sigma_K']
         data = dict((name, self._smart_getattr(options, name))
