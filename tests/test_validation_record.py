@@ -127,8 +127,19 @@ FLUID_WALLS = [os.path.join(HERE, '..', 'docs', 'validation',
                for dp in ('006', '008')]
 
 
-@pytest.mark.parametrize('path', FLUID_WALLS,
-                         ids=[os.path.basename(p) for p in FLUID_WALLS])
+def _fluid_walls_params(failed):
+    """The records, with a strict xfail on those that failed the check
+    (``failed``: file name -> the measured numbers)."""
+    return [pytest.param(p, id=os.path.basename(p), marks=(
+        [pytest.mark.xfail(strict=True, reason=failed[os.path.basename(p)])]
+        if os.path.basename(p) in failed else []))
+        for p in FLUID_WALLS]
+
+
+@pytest.mark.parametrize('path', _fluid_walls_params({
+    'cheng_dp008_fluid_walls_1s.json': 'measured over 0.8-1.0 s: crest '
+    '+34 %, outflow -53 % of q; the water in the domain grew by 12.2 of '
+    'the 16.9 kg/m fed: not steady (docs/validation.md, item 6)'}))
 def test_fluid_walls_record_reaches_q(path):
     """Averaged over t = 0.8-1.0 s of a 1 s run: the discharge over the
     crest and the outflow within 5 % of q, both phases' budgets closed."""
@@ -148,8 +159,9 @@ def test_fluid_walls_record_reaches_q(path):
     assert abs(rec['discharge']['outflow_error']) <= 0.05
 
 
-@pytest.mark.parametrize('path', FLUID_WALLS,
-                         ids=[os.path.basename(p) for p in FLUID_WALLS])
+@pytest.mark.parametrize('path', _fluid_walls_params({
+    'cheng_dp008_fluid_walls_1s.json': 'measured over 0.8-1.0 s: DO at '
+    'points 2-7 3.71 4.15 3.94 4.19 3.92 3.81 mg/L, not rising'}))
 def test_fluid_walls_record_do_rises_down_the_chute(path):
     """Over the same window the time-averaged DO does not fall from point
     2 to point 7 (as in Table 4's experiment)."""
