@@ -137,6 +137,9 @@ def _fluid_walls_params(failed):
 
 
 @pytest.mark.parametrize('path', _fluid_walls_params({
+    'cheng_dp006_fluid_walls_1s.json': 'measured over 0.8-1.0 s: crest '
+    '+12 %, outflow -49 % of q; the water in the domain grew by 9.4 of '
+    'the 16.7 kg/m fed: not steady (docs/validation.md, item 6)',
     'cheng_dp008_fluid_walls_1s.json': 'measured over 0.8-1.0 s: crest '
     '+34 %, outflow -53 % of q; the water in the domain grew by 12.2 of '
     'the 16.9 kg/m fed: not steady (docs/validation.md, item 6)'}))
@@ -160,6 +163,8 @@ def test_fluid_walls_record_reaches_q(path):
 
 
 @pytest.mark.parametrize('path', _fluid_walls_params({
+    'cheng_dp006_fluid_walls_1s.json': 'measured over 0.8-1.0 s: DO at '
+    'points 2-7 4.50 4.54 5.06 4.09 4.12 3.84 mg/L, not rising',
     'cheng_dp008_fluid_walls_1s.json': 'measured over 0.8-1.0 s: DO at '
     'points 2-7 3.71 4.15 3.94 4.19 3.92 3.81 mg/L, not rising'}))
 def test_fluid_walls_record_do_rises_down_the_chute(path):
