@@ -70,9 +70,10 @@ class WallPressureFromFluid(Equation):
     across the interface, the hydrostatic term takes each fluid's own
     density), with the water's eq. (10) inverted for the density, so that
     the wall's volume :math:`m_w/\rho_w` and sound speed follow its
-    pressure. PySPH's ``SolidWallPressureBC`` without the background
-    pressure and for moving walls; the walls here do not move. A wall
-    particle with no fluid neighbour is set to rest at :math:`p_b`.
+    pressure. It is PySPH's ``SolidWallPressureBC`` (written for moving
+    walls, without a background pressure) for fixed walls under the
+    background pressure of eq. (10). A wall particle with no fluid
+    neighbour is set to rest at :math:`p_b`.
     """
 
     def __init__(self, dest, sources, rho0, B, gamma, p_b=0.0, gx=0.0,
