@@ -680,6 +680,19 @@ def test_neighbour_count_and_interfacial_source(state):
     assert np.any(hKAt[active] < dt_visc0[active])
 
 
+def ref_fluid_acceleration(st, name, scheme):
+    """(au, av) of a fluid from the scheme's terms: gravity, the two-phase
+    pressure gradient and the viscosity from every array, the air's
+    cohesion; with the pressure's and the viscosity's x parts apart."""
+    pu, pv = ref_pressure_two_phase(st, name, ALL)
+    vu, vv = ref_viscosity(st, name, ALL, scheme.alpha, scheme.beta)
+    au, av = scheme.gx + pu + vu, scheme.gy + pv + vv
+    if name == 'air':
+        cu, cv = ref_cohesion(st, 'air', ['air'], scheme.cohesion)
+        au, av = au + cu, av + cv
+    return (au, av), pu, vu
+
+
 def _scheme_arrays(state, scheme):
     arrays = make_arrays(state)
     scheme.setup_properties(list(arrays.values()))
@@ -713,12 +726,7 @@ def test_whole_scheme(state):
 
     for name in FLUIDS:
         pa = arrays[name]
-        pu, pv = ref_pressure_two_phase(st, name, ALL)
-        vu, vv = ref_viscosity(st, name, ALL, scheme.alpha, scheme.beta)
-        au, av = scheme.gx + pu + vu, scheme.gy + pv + vv
-        if name == 'air':
-            cu, cv = ref_cohesion(st, 'air', ['air'], scheme.cohesion)
-            au, av = au + cu, av + cv
+        (au, av), pu, vu = ref_fluid_acceleration(st, name, scheme)
         assert np.max(np.abs(vu)) > 1e-3*np.max(np.abs(pu))
         assert_close(get(pa, 'au'), au, name + ' au')
         assert_close(get(pa, 'av'), av, name + ' av')
@@ -765,18 +773,13 @@ def test_whole_scheme_with_walls_from_the_fluid(state):
         ref_wall_from_fluid(st, scheme.gx, scheme.gy)
     assert_close(get(wall, 'p'), st['wall']['p'], 'wall p')
     for name in FLUIDS:
-        pu, pv = ref_pressure_two_phase(st, name, ALL)
-        vu, vv = ref_viscosity(st, name, ALL, scheme.alpha, scheme.beta)
-        au, av = scheme.gx + pu + vu, scheme.gy + pv + vv
-        if name == 'air':
-            cu, cv = ref_cohesion(st, 'air', ['air'], scheme.cohesion)
-            au, av = au + cu, av + cv
+        (au, av), _, _ = ref_fluid_acceleration(st, name, scheme)
         assert_close(get(arrays[name], 'au'), au, name + ' au')
         assert_close(get(arrays[name], 'av'), av, name + ' av')
         assert_close(get(arrays[name], 'arho'), ref_continuity(st, name, ALL),
                      name + ' arho')
-    integrator = scheme.configure_solver() or scheme.solver.integrator
-    assert 'wall' not in integrator.steppers
+    scheme.configure_solver()
+    assert 'wall' not in scheme.solver.integrator.steppers
 
 
 def test_frozen_scheme_does_not_accumulate_aC(state):

@@ -31,6 +31,21 @@ def tank_history(app, files):
     return out
 
 
+def assert_at_rest(app, files, water_max):
+    """The tank's bounds over 0.5 s: water below ``water_max``; air below
+    2 m/s (the walls' start-up) and below 0.5 m/s over the second half; the
+    surface within dp/2 of its start; no air below it."""
+    history = tank_history(app, files)
+    assert history[-1]['t'] == pytest.approx(0.5)
+    assert max(h['water'] for h in history) < water_max
+    assert max(h['air'] for h in history) < 2.0
+    assert max(h['air'] for h in history if h['t'] > 0.25) < 0.5
+    surface0 = history[0]['surface']
+    for h in history:
+        assert abs(h['surface'] - surface0) < 0.5*app.dp
+        assert h['lowest_air'] > surface0
+
+
 def test_two_phase_tank_at_rest(tmp_path):
     """0.5 s of a still tank (dp = 0.01 m, 10 particles across the water).
     Bounds, with sqrt(g H) = 1 m/s as the velocity scale: water below
@@ -38,15 +53,7 @@ def test_two_phase_tank_at_rest(tmp_path):
     and below 0.5 m/s over the second half; the surface within dp/2 of its
     start; no air below it. Measured: 0.047, 1.64, 0.35 m/s, 0.14 dp."""
     app, files = run_tank(tmp_path, '--tf-tank', '0.5')
-    history = tank_history(app, files)
-    assert history[-1]['t'] == pytest.approx(0.5)
-    assert max(h['water'] for h in history) < 0.06
-    assert max(h['air'] for h in history) < 2.0
-    assert max(h['air'] for h in history if h['t'] > 0.25) < 0.5
-    surface0 = history[0]['surface']
-    for h in history:
-        assert abs(h['surface'] - surface0) < 0.5*app.dp
-        assert h['lowest_air'] > surface0
+    assert_at_rest(app, files, water_max=0.06)
 
 
 def test_tank_with_walls_from_the_fluid(tmp_path):
@@ -58,15 +65,7 @@ def test_tank_with_walls_from_the_fluid(tmp_path):
     the surface within dp/2 and no air below it."""
     app, files = run_tank(tmp_path, '--tf-tank', '0.5',
                           '--wall-pressure', 'fluid')
-    history = tank_history(app, files)
-    assert history[-1]['t'] == pytest.approx(0.5)
-    assert max(h['water'] for h in history) < 0.15
-    assert max(h['air'] for h in history) < 2.0
-    assert max(h['air'] for h in history if h['t'] > 0.25) < 0.5
-    surface0 = history[0]['surface']
-    for h in history:
-        assert abs(h['surface'] - surface0) < 0.5*app.dp
-        assert h['lowest_air'] > surface0
+    assert_at_rest(app, files, water_max=0.15)
 
 
 def test_single_phase_form_fails_the_tank(tmp_path):
