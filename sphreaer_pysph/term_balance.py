@@ -118,7 +118,7 @@ class StoreAcceleration(Equation):
 
 def accelerations(arrays, parameters, dest='water'):
     """Acceleration (ax, ay) of each particle of ``dest`` from each term and
-    source group: a dict (term, group) -> (ax, ay), with term 'pressure'
+    source group: a dict (term, group) -> (ax, ay), with term 'pressure',
     'pressure difference' (:class:`PressureDifference`) or 'viscosity'.
     ``arrays`` maps names to ParticleArrays (changed: cs is
     set, au/av/aw overwritten, tb_a added to dest); ``parameters`` as in

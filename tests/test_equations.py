@@ -494,7 +494,8 @@ def test_wall_pressure_from_fluid(state):
     # the hydrostatic term matters: under the water the wall is at a
     # higher pressure than the mean of its fluid neighbours
     below = near & (st['wall']['y'] < 0.0) & (st['wall']['x'] > 0.0)
-    mean_p = (ref_wall_from_fluid(st, 0.0, 0.0)[1])
+    mean_p = ref_wall_from_fluid(st, 0.0, 0.0)[1]
+    assert below.any()      # so that the next line cannot pass vacuously
     assert np.all(p[below] > mean_p[below])
 
 
