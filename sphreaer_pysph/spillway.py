@@ -287,6 +287,14 @@ class SpillwayScene(Application):
                           default=True,
                           help='Start with water on the chute (a guess of '
                           'the steady flow) instead of a dry chute.')
+        group.add_argument(
+            '--warm-start-film', dest='warm_start_film',
+            choices=['skimming', 'viscous'], default='skimming',
+            help='Depth of the warm start\'s layer on the chute: the '
+            'uniform skimming flow of a stepped chute (friction factor '
+            'f = 0.2) or the laminar film that the water\'s artificial '
+            'viscosity nu = alpha h c0/8 carries q in (default: '
+            '%(default)s; docs/scenes.md).')
         group.add_argument('--output-interval', dest='output_interval',
                            type=float, default=self.output_interval,
                            help='Time between output files (s).')
@@ -332,9 +340,13 @@ class SpillwayScene(Application):
         least = 0.5*dc + 3*o.dp
         self.air_band = (max(self.default_air_band*dc, 0.5*dc + 6*o.dp)
                          if o.air_band is None else o.air_band)
+        if o.warm_start and o.warm_start_film == 'viscous':
+            # the viscous film is the flow's depth, not dc/2
+            least = max(least, self.warm_start_depth() + 3*o.dp)
         if not self.air_band >= least:
-            raise InputError('--air-band must be >= dc/2 + 3 dp = %.4f m, '
-                             'got %r' % (least, self.air_band))
+            raise InputError('--air-band must be >= %.4f m (dc/2, or the '
+                             'viscous warm start\'s film, + 3 dp), got %r'
+                             % (least, self.air_band))
         if not o.output_interval > 0:
             raise InputError('--output-interval must be > 0, got %r'
                              % o.output_interval)
@@ -534,12 +546,31 @@ class SpillwayScene(Application):
     #: velocity of the warm start
     friction_factor = 0.2
 
+    def warm_start_depth(self):
+        """Depth d_u of the warm start's uniform flow on the chute (m).
+
+        ``skimming``: Darcy-Weisbach with the friction factor f of a
+        skimming flow, d_u = (f q^2/(8 g sin a))^(1/3). ``viscous``: the
+        laminar film of a fluid with the kinematic viscosity that the
+        water's artificial viscosity stands for in 2-D, nu = alpha h c0/8
+        (Monaghan 2005), q = g sin a d^3/(3 nu), so
+        d_u = (3 nu q/(g sin a))^(1/3): the film the model itself carries q
+        in when the artificial viscosity is its brake (docs/validation.md,
+        "Why the two-phase chute flow slows")."""
+        s, o = self.scheme, self.options
+        a = np.radians(self.geometry.chute_angle)
+        g_slope = -s.gy*np.sin(a)
+        if o.warm_start_film == 'viscous':
+            nu = s.alpha*s.hdx*o.dp*s.c0_water/8.0
+            return (3.0*nu*o.q/g_slope)**(1.0/3.0)
+        return (self.friction_factor*o.q*o.q/(8.0*g_slope))**(1.0/3.0)
+
     def warm_start_water(self, x, y):
         """The water of the warm start at the fluid points (x, y): a layer
         over the crest and down the chute carrying q, with the step cavities
         full and at rest. Its speed is the smaller of the frictionless
         V = sqrt(Uc^2 + 2 g (z_crest - z)) and the uniform-flow velocity
-        q/d_u, d_u = (f q^2/(8 g sin a))^(1/3); its depth q/V, normal to
+        q/d_u (:meth:`warm_start_depth`); its depth q/V, normal to
         the pseudo-bottom on the chute and to the solid over the crest;
         its direction along the pseudo-bottom on the chute, along the solid
         over the crest and horizontal past the toe. Returns (mask, u, v).
@@ -547,7 +578,7 @@ class SpillwayScene(Application):
         chute (docs/scenes.md)."""
         g, q, grav = self.geometry, self.q, -self.scheme.gy
         a = np.radians(g.chute_angle)
-        d_u = (self.friction_factor*q*q/(8.0*grav*np.sin(a)))**(1.0/3.0)
+        d_u = self.warm_start_depth()
         z = g.surface(x)
         V = np.minimum(np.sqrt(g.Uc**2 + 2.0*grav*np.maximum(
             g.crest_elevation - z, 0.0)), q/d_u)
@@ -628,6 +659,7 @@ class SpillwayScene(Application):
         p = dict((n, getattr(s, n)) for n in names)
         p.update(q=self.q, air_band=self.air_band,
                  warm_start=bool(self.options.warm_start),
+                 warm_start_film=self.options.warm_start_film,
                  reset_wall_density=bool(self.options.reset_wall_density),
                  air_outlet=self.options.air_outlet,
                  water_outlet=self.options.water_outlet,

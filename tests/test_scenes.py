@@ -295,3 +295,52 @@ def test_chanson_short_run_hydrodynamics_only(tmp_path):
     last = load(get_files(str(tmp_path))[-1])['arrays']
     assert 'C' not in last['water'].properties
     assert (tmp_path/'velocity_profiles.png').exists()
+
+
+@pytest.mark.parametrize('film, alpha', [('skimming', 0.1),
+                                         ('viscous', 0.1),
+                                         ('viscous', 0.03)])
+def test_warm_start_layer_carries_q(film, alpha):
+    """The warm start's layer on the chute: its depth normal to the
+    pseudo-bottom is the skimming flow's (f = 0.2) or the laminar film's
+    with nu = alpha h c0/8, and it carries q (the water's mass flux through
+    the middle of the chute, to the lattice's rounding of the depth)."""
+    from sphreaer_pysph.examples.cheng_spillway import ChengScene
+    dp = 0.006
+    app = ChengScene()
+    app.args = ['--dp', str(dp), '--warm-start-film', film,
+                '--alpha', str(alpha)]
+    app._parse_command_line(force=True)
+    app.scheme.consume_user_options(app.options)
+    app.consume_user_options()
+    app.configure_scheme()
+    water = [pa for pa in app.create_particles() if pa.name == 'water'][0]
+    g, q = app.geometry, 0.0168
+    a = np.radians(g.chute_angle)
+    if film == 'skimming':
+        depth = (0.2*q*q/(8*9.8*np.sin(a)))**(1/3)   # the scheme's g
+    else:
+        nu = alpha*1.225*dp*35.0/8.0
+        depth = (3*nu*q/(9.8*np.sin(a)))**(1/3)
+    assert app.warm_start_depth() == pytest.approx(depth, rel=1e-12)
+    x1, x2 = 0.7, 1.0                       # the middle of the chute
+    on = (water.x >= x1) & (water.x < x2)
+    normal = (water.y[on] - g.pseudo_bottom(water.x[on]))*np.cos(a)
+    moving = normal >= 0
+    assert normal[moving].max() == pytest.approx(depth, abs=dp)
+    speed = np.hypot(water.u[on], water.v[on])
+    assert np.all(speed[~moving] == 0)      # the cavities at rest
+    assert np.allclose(speed[moving], q/depth)
+    # flux per unit width through the slab: sum m u/(rho0 (x2 - x1))
+    flux = np.sum(water.m[on]*water.u[on])/(1000.0*(x2 - x1))
+    # 10 %: the lattice rounds the depth (measured -2.3 %, -0.05 %, -3.2 %)
+    assert flux == pytest.approx(q, rel=0.1)
+
+
+def test_viscous_warm_start_film_must_fit_the_air_band(tmp_path):
+    proc = sphreaer('run', 'cheng_spillway', '-d', tmp_path/'out',
+                    '--warm-start-film', 'viscous', '--alpha', '1.0',
+                    timeout=120)
+    assert proc.returncode == 2, proc.stderr
+    last = proc.stderr.strip().splitlines()[-1]
+    assert '--air-band' in last and 'viscous' in last

@@ -115,66 +115,86 @@ def test_steady_record_discharge_over_the_crest():
     assert abs(rec['discharge']['crest_error']) <= 0.05
 
 
-#: The two-phase Cheng runs with the walls' pressure from the fluid and
-#: alpha = 0.01 (air 0.1), the first whose film kept moving (0.94 m/s over
-#: 0.1-0.2 s at dp = 0.006, docs/validation.md). The checks below were
-#: written on 2026-12-13 while the dp = 0.006 run was at 0.2 s and the
-#: dp = 0.008 one had just started (commit "pre-register ..."): the bounds
-#: of the crest check above, the outflow's of the Chanson checks, and the
-#: order of Table 4's experiment.
-FLUID_WALLS = [os.path.join(HERE, '..', 'docs', 'validation',
-                            'cheng_dp%s_fluid_walls_1s.json' % dp)
-               for dp in ('006', '008')]
+#: Pre-registered two-phase Cheng runs: record -> (the options that define
+#: it, t_end, start of the window). The checks below were written before
+#: the runs were far:
+#:
+#: * ``*_fluid_walls_1s``: the walls' pressure from the fluid and alpha =
+#:   0.01 (air 0.1), the first whose film kept moving (0.94 m/s over 0.1-0.2
+#:   s at dp = 0.006, docs/validation.md); written on 2026-12-13 while the
+#:   dp = 0.006 run was at 0.2 s and the dp = 0.008 one had just started
+#:   (commit "pre-register ...");
+#: * ``*_viscous_film_*``: alpha = 0.1 from the warm start's viscous film
+#:   (the laminar film the artificial viscosity carries q in), with either
+#:   wall pressure; written on 2026-12-13 (stop 13) before both runs were
+#:   started.
+#:
+#: The bounds are those of the crest check above, the outflow's of the
+#: Chanson checks, and the order of Table 4's experiment.
+PREREGISTERED = {
+    'cheng_dp006_fluid_walls_1s.json': (
+        dict(wall_pressure='fluid', alpha=0.01, alpha_air=0.1), 1.0, 0.8),
+    'cheng_dp008_fluid_walls_1s.json': (
+        dict(wall_pressure='fluid', alpha=0.01, alpha_air=0.1), 1.0, 0.8),
+    'cheng_dp008_viscous_film_fluid_walls_2s.json': (
+        dict(wall_pressure='fluid', alpha=0.1, alpha_air=None,
+             warm_start_film='viscous'), 2.0, 1.6),
+    'cheng_dp008_viscous_film_dynamic_walls_2s.json': (
+        dict(wall_pressure='dynamic', alpha=0.1, alpha_air=None,
+             warm_start_film='viscous'), 2.0, 1.6),
+}
 
 
-def _fluid_walls_params(failed):
+def _preregistered_params(failed):
     """The records, with a strict xfail on those that failed the check
     (``failed``: file name -> the measured numbers)."""
-    return [pytest.param(p, id=os.path.basename(p), marks=(
-        [pytest.mark.xfail(strict=True, reason=failed[os.path.basename(p)])]
-        if os.path.basename(p) in failed else []))
-        for p in FLUID_WALLS]
+    return [pytest.param(name, id=name, marks=(
+        [pytest.mark.xfail(strict=True, reason=failed[name])]
+        if name in failed else [])) for name in PREREGISTERED]
 
 
-@pytest.mark.parametrize('path', _fluid_walls_params({
+def _preregistered_record(name):
+    path = os.path.join(HERE, '..', 'docs', 'validation', name)
+    if not os.path.exists(path):
+        pytest.skip('%s is not committed (the run has not finished)' % name)
+    with open(path) as f:
+        rec = json.load(f)
+    options, t_end, t_from = PREREGISTERED[name]
+    p = rec['parameters']
+    assert p['air_phase'] is True
+    assert dict((k, p.get(k)) for k in options) == options
+    assert rec['t_end'] == pytest.approx(t_end)
+    assert rec['averaging']['t_from'] >= t_from - 1e-9
+    return rec
+
+
+@pytest.mark.parametrize('name', _preregistered_params({
     'cheng_dp006_fluid_walls_1s.json': 'measured over 0.8-1.0 s: crest '
     '+12 %, outflow -49 % of q; the water in the domain grew by 9.4 of '
     'the 16.7 kg/m fed: not steady (docs/validation.md, item 6)',
     'cheng_dp008_fluid_walls_1s.json': 'measured over 0.8-1.0 s: crest '
     '+34 %, outflow -53 % of q; the water in the domain grew by 12.2 of '
     'the 16.9 kg/m fed: not steady (docs/validation.md, item 6)'}))
-def test_fluid_walls_record_reaches_q(path):
-    """Averaged over t = 0.8-1.0 s of a 1 s run: the discharge over the
-    crest and the outflow within 5 % of q, both phases' budgets closed."""
-    if not os.path.exists(path):
-        pytest.skip('%s is not committed (the run has not reached 1 s)'
-                    % os.path.basename(path))
-    with open(path) as f:
-        rec = json.load(f)
-    p = rec['parameters']
-    assert (p['wall_pressure'], p['alpha'], p['alpha_air'],
-            p['air_phase']) == ('fluid', 0.01, 0.1, True)
-    assert rec['t_end'] == pytest.approx(1.0)
-    assert rec['averaging']['t_from'] >= 0.8 - 1e-9
+def test_preregistered_record_reaches_q(name):
+    """Averaged over the record's window (the last 20 % of the run): the
+    discharge over the crest and the outflow within 5 % of q, both phases'
+    budgets closed."""
+    rec = _preregistered_record(name)
     for phase in ('water', 'air'):
         assert abs(rec['budgets'][phase]['closure']) < 1e-9
     assert abs(rec['discharge']['crest_error']) <= 0.05
     assert abs(rec['discharge']['outflow_error']) <= 0.05
 
 
-@pytest.mark.parametrize('path', _fluid_walls_params({
+@pytest.mark.parametrize('name', _preregistered_params({
     'cheng_dp006_fluid_walls_1s.json': 'measured over 0.8-1.0 s: DO at '
     'points 2-7 4.50 4.54 5.06 4.09 4.12 3.84 mg/L, not rising',
     'cheng_dp008_fluid_walls_1s.json': 'measured over 0.8-1.0 s: DO at '
     'points 2-7 3.71 4.15 3.94 4.19 3.92 3.81 mg/L, not rising'}))
-def test_fluid_walls_record_do_rises_down_the_chute(path):
+def test_preregistered_record_do_rises_down_the_chute(name):
     """Over the same window the time-averaged DO does not fall from point
     2 to point 7 (as in Table 4's experiment)."""
-    if not os.path.exists(path):
-        pytest.skip('%s is not committed (the run has not reached 1 s)'
-                    % os.path.basename(path))
-    with open(path) as f:
-        rec = json.load(f)
+    rec = _preregistered_record(name)
     do = [pt['do'] for pt in sorted(rec['points'],
                                     key=lambda q: q['number'])
           if pt['number'] >= 2]
