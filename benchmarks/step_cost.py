@@ -9,7 +9,11 @@ the compiled code cached:
 * ``model``: ReaerationScheme with both phases and DO, its Verlet integrator
   (one force evaluation per step);
 * ``stock``: PySPH's WCSPHScheme on the same particles (water and air as one
-  fluid array), its default PECIntegrator (two evaluations per step).
+  fluid array), its default PECIntegrator (also one evaluation per step:
+  predict, evaluate, correct).
+
+The evaluations per step are counted in each run (calls of
+``Integrator.compute_accelerations``), not assumed.
 
 It prints medians over the repetitions of the wall time of the solve loop
 (PySPH's ``cpu_time`` in the .info file) per step, and one line per figure
@@ -103,13 +107,34 @@ def run_once(kind, n_target, steps, openmp, threads):
     subprocess.run(cmd, check=True, env=env, stdout=subprocess.DEVNULL,
                    stderr=subprocess.DEVNULL)
     with open(os.path.join(out, kind + '.info')) as f:
-        return json.load(f)['cpu_time']/steps
+        seconds = json.load(f)['cpu_time']/steps
+    with open(os.path.join(out, 'evaluations.json')) as f:
+        return seconds, json.load(f)['evaluations']/steps
+
+
+def run_child(kind, n, args):
+    """Run one case in this process, counting its force evaluations."""
+    from pysph.sph.integrator import Integrator
+    calls = [0]
+    evaluate = Integrator.compute_accelerations
+
+    def counted(self, *a, **kw):
+        calls[0] += 1
+        return evaluate(self, *a, **kw)
+
+    Integrator.compute_accelerations = counted
+    app = make_app(kind, n)
+    app.run(args)
+    with open(os.path.join(app.output_dir, 'evaluations.json'), 'w') as f:
+        json.dump({'evaluations': calls[0]}, f)
 
 
 def median_time(kind, n, steps, reps, openmp, threads):
+    """Median seconds per step, and force evaluations per step."""
     run_once(kind, n, 2, openmp, threads)  # compile (cached afterwards)
-    return statistics.median(run_once(kind, n, steps, openmp, threads)
-                             for _ in range(reps))
+    runs = [run_once(kind, n, steps, openmp, threads) for _ in range(reps)]
+    return (statistics.median(r[0] for r in runs),
+            statistics.median(r[1] for r in runs))
 
 
 def main():
@@ -118,15 +143,15 @@ def main():
                         help='5,000 particles, 3 repetitions (< 1 min)')
     args = parser.parse_args()
     n, steps, reps = (5000, 100, 3) if args.quick else (50000, 100, 5)
-    evals = {'model': 1, 'stock': 2}
-    t = {}
+    t, evals = {}, {}
     for openmp, threads, label in ((False, 1, 'serial'), (True, 2, 'openmp')):
         for kind in ('model', 'stock'):
-            t[kind, label] = median_time(kind, n, steps, reps, openmp,
-                                         threads)
-            print('# %s %s: %.3e s/step (median of %d)' % (
-                kind, label, t[kind, label], reps), flush=True)
-    t['model', 'openmp1'] = median_time('model', n, steps, reps, True, 1)
+            t[kind, label], evals[kind] = median_time(kind, n, steps, reps,
+                                                      openmp, threads)
+            print('# %s %s: %.3e s/step, %g evaluations/step (median of %d)'
+                  % (kind, label, t[kind, label], evals[kind], reps),
+                  flush=True)
+    t['model', 'openmp1'] = median_time('model', n, steps, reps, True, 1)[0]
     for label in ('serial', 'openmp'):
         ratio = t['model', label]/t['stock', label]
         print('P1 %s %.3f' % (label, ratio))
@@ -137,7 +162,6 @@ def main():
 
 if __name__ == '__main__':
     if len(sys.argv) > 1 and sys.argv[1] == '--child':
-        kind, n = sys.argv[2], int(sys.argv[3])
-        make_app(kind, n).run(sys.argv[4:])
+        run_child(sys.argv[2], int(sys.argv[3]), sys.argv[4:])
     else:
         main()
