@@ -160,6 +160,25 @@ def transfer_efficiency(Cs, Cu, Cd):
     return (Cd - Cu)/(Cs - Cu)
 
 
+def fit_theta(theta_run, r_run, r_target=None):
+    """theta of eq. (20) that turns the run's r'' (made with
+    ``theta_run``) into ``r_target`` (default Table 5's experiment).
+
+    The interfacial source is K A_t (Cs - C) with K proportional to theta and
+    independent of C, and the DO is passive; so for water that reaches the
+    toe without mixing, ln r'' = theta int K/theta A_t dt is proportional to
+    theta, and theta_fit = theta_run ln r_target/ln r_run. Diffusion between
+    parcels with different exposures makes this approximate: a run at
+    theta_fit is the check, and its other points are the predictions
+    (issue 4's protocol: theta is fitted on r'' alone)."""
+    if r_target is None:
+        r_target = TABLE5_EXPERIMENT
+    if not (r_run > 1 and r_target > 1):
+        raise ValueError("r'' must be > 1 to fit theta (run %r, target %r)"
+                         % (r_run, r_target))
+    return theta_run*np.log(r_target)/np.log(r_run)
+
+
 def saturation_do(T_celsius):
     """Saturation DO of fresh water at 1 atm (mg/L), APHA Standard Methods
     4500-O (Benson & Krause 1984):

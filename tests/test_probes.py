@@ -116,3 +116,27 @@ def test_averaging_window_and_masked_mean():
     mean, frac = probes.masked_mean(values, mask)
     assert mean[0] == 2.0 and np.isnan(mean[1])
     assert list(frac) == [1.0, 0.0]
+
+
+def test_fit_theta_recovers_the_target_for_a_parcel():
+    """A parcel crossing the chute with a varying transfer rate theta k(t)
+    (k from an arbitrary positive profile), integrated step by step: theta
+    fitted on its r'' from a run at theta = 0.2 gives, integrated again,
+    Table 5's r'' = 1.78."""
+    Cs, Cu = 10.48, 1.29
+    t = np.linspace(0.0, 1.5, 30001)
+    k = 2.0 + 1.5*np.sin(7*t)**2 + 3.0*(t > 0.9)      # 1/s per unit theta
+
+    def r_at(theta):
+        C = Cu
+        for i in range(t.size - 1):
+            dt = t[i + 1] - t[i]
+            C += dt*theta*0.5*(k[i] + k[i + 1])*(Cs - C)
+        return probes.deficit_ratio(Cs, Cu, C)
+
+    r0 = r_at(0.2)
+    theta = probes.fit_theta(0.2, r0)
+    assert theta != pytest.approx(0.2, rel=0.05)     # a real change
+    assert r_at(theta) == pytest.approx(probes.TABLE5_EXPERIMENT, rel=1e-3)
+    with pytest.raises(ValueError):
+        probes.fit_theta(0.2, 0.9)
