@@ -89,6 +89,9 @@ def test_record_command_reproduces_its_parameters(path):
     # every record so far predates --wall-pressure: the paper's walls
     assert now['wall_pressure'] == rec['parameters'].get('wall_pressure',
                                                          'dynamic')
+    # and --warm-start-film: the skimming layer
+    assert now['warm_start_film'] == rec['parameters'].get(
+        'warm_start_film', 'skimming')
     for key in ('dp', 'c0_water', 'c_air', 'background_pressure', 'alpha',
                 'theta', 'water_continuity', 'pressure_form', 'q',
                 'air_band', 'warm_start', 'Cs', 'Cu', 'schmidt_K'):

@@ -1,0 +1,54 @@
+"""Issue 4's full-size check: the Cheng case at the paper's resolution
+(dp = 0.004) against Table 4 and Table 5.
+
+Opt-in (``pytest -m validation``): about 4.7 hours of this project's
+2-core machine per second of flow (docs/performance.md). The run goes to
+``$SPHREAER_VALIDATION_DIR`` (default ``validation_runs/`` in the checkout)
+with ``--continue``, so an interrupted run resumes where its last output
+left it. Whatever it gives, its ``results.json`` is written to
+``docs/validation/cheng_dp004_validation.json`` *before* the asserts, and
+``tests/test_validation_record.py`` then checks in CI that the record is
+consistent and that its command reproduces its parameters.
+
+The bounds are issue 4's goal: better than the paper against the
+experiment (mean |relative error| of Table 4 at most 8.8 %, every point
+within 15 %, r'' within 6 % of Table 5's 1.78), theta = 0.2 unfitted.
+"""
+import json
+import os
+import shutil
+import subprocess
+import sys
+
+import pytest
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+ROOT = os.path.dirname(HERE)
+RECORD = os.path.join(ROOT, 'docs', 'validation',
+                      'cheng_dp004_validation.json')
+
+#: The options of the validation run: the paper's resolution and model,
+#: with the readings docs/validation.md gives for each choice.
+VALIDATION_ARGS = [
+    'cheng_spillway', '--dp', '0.004', '--tf', '2.0',
+    '--output-interval', '0.02', '--average-from', '1.6',
+    '--sigma-K', '500', '--warm-start-film', 'viscous', '--openmp',
+    '--continue']
+
+
+@pytest.mark.validation
+def test_paper_resolution_against_tables_4_and_5():
+    out = os.environ.get('SPHREAER_VALIDATION_DIR',
+                         os.path.join(ROOT, 'validation_runs', 'cheng_dp004'))
+    env = dict(os.environ, OMP_WAIT_POLICY='passive')
+    proc = subprocess.run(
+        [sys.executable, '-m', 'sphreaer_pysph.cli', 'run'] +
+        VALIDATION_ARGS + ['-d', out], env=env)
+    assert proc.returncode == 0
+    shutil.copy(os.path.join(out, 'results.json'), RECORD)
+    with open(RECORD) as f:
+        rec = json.load(f)
+    assert abs(rec['discharge']['crest_error']) <= 0.05
+    assert rec['table4']['mean_abs'] <= 0.088
+    assert rec['table4']['worst_abs'] <= 0.15
+    assert abs(rec['r_double_prime_error']) <= 0.06
