@@ -28,14 +28,15 @@ sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 VARIANTS = (
     ('full', ()),
     ('pressure gradient', ('PressureGradientTwoPhase',)),
-    ('artificial viscosity', ('MonaghanArtificialViscosity',)),
+    ('artificial viscosity (with the time step\'s mu_ij)',
+     ('ArtificialViscosity',)),
     ('continuity', ('ContinuityEquation',)),
     ('DO (advection, diffusion, counts, source)',
      ('DOAdvection', 'DODiffusion', 'FluidNeighbourCount',
       'InterfacialSource')),
     ('cohesion', ('Cohesion',)),
     ('XSPH', ('XSPHCorrectionForLeapFrog',)),
-    ('time-step criteria', ('TimeStepCriteria',)),
+    ('force time-step criterion', ('TimeStepCriteria',)),
 )
 
 
