@@ -193,7 +193,11 @@ def test_preregistered_record_reaches_q(name):
     'cheng_dp006_fluid_walls_1s.json': 'measured over 0.8-1.0 s: DO at '
     'points 2-7 4.50 4.54 5.06 4.09 4.12 3.84 mg/L, not rising',
     'cheng_dp008_fluid_walls_1s.json': 'measured over 0.8-1.0 s: DO at '
-    'points 2-7 3.71 4.15 3.94 4.19 3.92 3.81 mg/L, not rising'}))
+    'points 2-7 3.71 4.15 3.94 4.19 3.92 3.81 mg/L, not rising',
+    'cheng_dp008_viscous_film_dynamic_walls_2s.json': 'measured over '
+    '1.6-2.0 s: DO at points 2-7 4.69 4.85 4.01 3.26 3.31 3.24 mg/L, '
+    'falling; the film takes 2.7 s from the crest to the toe, more than '
+    'the run (docs/validation.md, item 7)'}))
 def test_preregistered_record_do_rises_down_the_chute(name):
     """Over the same window the time-averaged DO does not fall from point
     2 to point 7 (as in Table 4's experiment)."""
