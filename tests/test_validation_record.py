@@ -177,7 +177,11 @@ def _preregistered_record(name):
     'the 16.7 kg/m fed: not steady (docs/validation.md, item 6)',
     'cheng_dp008_fluid_walls_1s.json': 'measured over 0.8-1.0 s: crest '
     '+34 %, outflow -53 % of q; the water in the domain grew by 12.2 of '
-    'the 16.9 kg/m fed: not steady (docs/validation.md, item 6)'}))
+    'the 16.9 kg/m fed: not steady (docs/validation.md, item 6)',
+    'cheng_dp008_viscous_film_fluid_walls_2s.json': 'measured over '
+    '1.6-2.0 s: crest -5.4 %, outflow -42 % of q: the water past the toe '
+    'fills the duct and drains in surges (1.91 q over 0.8-1.2 s, 0.56 q '
+    'over 1.6-2.0 s; docs/validation.md, item 7)'}))
 def test_preregistered_record_reaches_q(name):
     """Averaged over the record's window (the last 20 % of the run): the
     discharge over the crest and the outflow within 5 % of q, both phases'
@@ -197,7 +201,10 @@ def test_preregistered_record_reaches_q(name):
     'cheng_dp008_viscous_film_dynamic_walls_2s.json': 'measured over '
     '1.6-2.0 s: DO at points 2-7 4.69 4.85 4.01 3.26 3.31 3.24 mg/L, '
     'falling; the film takes 2.7 s from the crest to the toe, more than '
-    'the run (docs/validation.md, item 7)'}))
+    'the run (docs/validation.md, item 7)',
+    'cheng_dp008_viscous_film_fluid_walls_2s.json': 'measured over '
+    '1.6-2.0 s: DO at points 2-7 3.97 4.55 4.35 3.96 3.75 3.59 mg/L, '
+    'falling from point 3 (docs/validation.md, item 7)'}))
 def test_preregistered_record_do_rises_down_the_chute(name):
     """Over the same window the time-averaged DO does not fall from point
     2 to point 7 (as in Table 4's experiment)."""
