@@ -130,7 +130,9 @@ def test_steady_record_discharge_over_the_crest():
 #: * ``*_viscous_film_*``: alpha = 0.1 from the warm start's viscous film
 #:   (the laminar film the artificial viscosity carries q in), with either
 #:   wall pressure; written on 2026-12-13 (stop 13) before both runs were
-#:   started.
+#:   started; ``*_5s``: the paper's-walls run continued to 5 s for a
+#:   settled DO profile (its film's transit is 2.7 s), written before the
+#:   continuation started.
 #:
 #: The bounds are those of the crest check above, the outflow's of the
 #: Chanson checks, and the order of Table 4's experiment.
@@ -145,6 +147,9 @@ PREREGISTERED = {
     'cheng_dp008_viscous_film_dynamic_walls_2s.json': (
         dict(wall_pressure='dynamic', alpha=0.1, alpha_air=None,
              warm_start_film='viscous'), 2.0, 1.6),
+    'cheng_dp008_viscous_film_dynamic_walls_5s.json': (
+        dict(wall_pressure='dynamic', alpha=0.1, alpha_air=None,
+             warm_start_film='viscous'), 5.0, 4.2),
 }
 
 
