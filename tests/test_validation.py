@@ -2,7 +2,8 @@
 (dp = 0.004) against Table 4 and Table 5.
 
 Opt-in (``pytest -m validation``): about 4.7 hours of this project's
-2-core machine per second of flow (docs/performance.md). The run goes to
+2-core machine per second of flow (docs/performance.md), so about a day
+for the 5 s it runs. The run goes to
 ``$SPHREAER_VALIDATION_DIR`` (default ``validation_runs/`` in the checkout)
 with ``--continue``, so an interrupted run resumes where its last output
 left it. Whatever it gives, its ``results.json`` is written to
@@ -28,10 +29,13 @@ RECORD = os.path.join(ROOT, 'docs', 'validation',
                       'cheng_dp004_validation.json')
 
 #: The options of the validation run: the paper's resolution and model,
-#: with the readings docs/validation.md gives for each choice.
+#: with the readings docs/validation.md gives for each choice; from the
+#: viscous warm start, the first that gave a flow steady at q (item 7
+#: there), and 5 s long, because that film takes 2.3-2.7 s over the chute
+#: and the DO profile must settle before the window.
 VALIDATION_ARGS = [
-    'cheng_spillway', '--dp', '0.004', '--tf', '2.0',
-    '--output-interval', '0.02', '--average-from', '1.6',
+    'cheng_spillway', '--dp', '0.004', '--tf', '5.0',
+    '--output-interval', '0.02', '--average-from', '4.2',
     '--sigma-K', '500', '--warm-start-film', 'viscous', '--openmp',
     '--continue']
 
