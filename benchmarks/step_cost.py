@@ -15,9 +15,11 @@ the compiled code cached:
 The evaluations per step are counted in each run (calls of
 ``Integrator.compute_accelerations``), not assumed.
 
-It prints medians over the repetitions of the wall time of the solve loop
-(PySPH's ``cpu_time`` in the .info file) per step, and one line per figure
-with the ratio last:
+The cases are timed round robin (each repetition runs every case once), and
+each ratio is the median over the repetitions of the ratio within one, so
+that the drifts of a shared machine's speed cancel. It prints the medians of
+the wall time of the solve loop (PySPH's ``cpu_time`` in the .info file) per
+step, and one line per figure with the ratio last:
 
     P1 serial <model/stock per step>
     P1 serial-per-evaluation <ratio per force evaluation>
@@ -129,12 +131,19 @@ def run_child(kind, n, args):
         json.dump({'evaluations': calls[0]}, f)
 
 
-def median_time(kind, n, steps, reps, openmp, threads):
-    """Median seconds per step, and force evaluations per step."""
-    run_once(kind, n, 2, openmp, threads)  # compile (cached afterwards)
-    runs = [run_once(kind, n, steps, openmp, threads) for _ in range(reps)]
-    return (statistics.median(r[0] for r in runs),
-            statistics.median(r[1] for r in runs))
+def round_robin(cases, n, steps, reps):
+    """Each case's seconds per step and evaluations per step, timed in
+    turn: every repetition runs all the cases once, so that a drift of the
+    machine's speed (these are shared machines) falls on all of them alike.
+    Returns {case: [(seconds, evaluations), ...]}."""
+    for kind, openmp, threads in cases:    # compile (cached afterwards)
+        run_once(kind, n, 2, openmp, threads)
+    runs = dict((case, []) for case in cases)
+    for _ in range(reps):
+        for kind, openmp, threads in cases:
+            runs[kind, openmp, threads].append(
+                run_once(kind, n, steps, openmp, threads))
+    return runs
 
 
 def main():
@@ -143,21 +152,30 @@ def main():
                         help='5,000 particles, 3 repetitions (< 1 min)')
     args = parser.parse_args()
     n, steps, reps = (5000, 100, 3) if args.quick else (50000, 100, 5)
-    t, evals = {}, {}
-    for openmp, threads, label in ((False, 1, 'serial'), (True, 2, 'openmp')):
-        for kind in ('model', 'stock'):
-            t[kind, label], evals[kind] = median_time(kind, n, steps, reps,
-                                                      openmp, threads)
-            print('# %s %s: %.3e s/step, %g evaluations/step (median of %d)'
-                  % (kind, label, t[kind, label], evals[kind], reps),
-                  flush=True)
-    t['model', 'openmp1'] = median_time('model', n, steps, reps, True, 1)[0]
-    for label in ('serial', 'openmp'):
-        ratio = t['model', label]/t['stock', label]
+    labels = {(False, 1): 'serial', (True, 2): 'openmp', (True, 1): 'openmp1'}
+    cases = [(kind, openmp, threads) for openmp, threads in labels
+             for kind in ('model', 'stock')
+             if not (kind == 'stock' and threads == 1 and openmp)]
+    runs = round_robin(cases, n, steps, reps)
+    for (kind, openmp, threads), r in runs.items():
+        print('# %s %s: %.3e s/step, %g evaluations/step (median of %d)'
+              % (kind, labels[openmp, threads],
+                 statistics.median(x[0] for x in r),
+                 statistics.median(x[1] for x in r), reps), flush=True)
+
+    def ratios(a, b):
+        """Median over the repetitions of the ratio within each."""
+        return statistics.median(x[0]/y[0] for x, y in zip(runs[a], runs[b]))
+
+    for openmp, threads in ((False, 1), (True, 2)):
+        model, stock = ('model', openmp, threads), ('stock', openmp, threads)
+        ratio = ratios(model, stock)
+        evals = (statistics.median(x[1] for x in runs[stock]) /
+                 statistics.median(x[1] for x in runs[model]))
+        label = labels[openmp, threads]
         print('P1 %s %.3f' % (label, ratio))
-        print('P1 %s-per-evaluation %.3f' % (
-            label, ratio*evals['stock']/evals['model']))
-    print('P2 %.3f' % (t['model', 'openmp1']/t['model', 'openmp']))
+        print('P1 %s-per-evaluation %.3f' % (label, ratio*evals))
+    print('P2 %.3f' % ratios(('model', True, 1), ('model', True, 2)))
 
 
 if __name__ == '__main__':
