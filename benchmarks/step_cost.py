@@ -153,9 +153,8 @@ def main():
     args = parser.parse_args()
     n, steps, reps = (5000, 100, 3) if args.quick else (50000, 100, 5)
     labels = {(False, 1): 'serial', (True, 2): 'openmp', (True, 1): 'openmp1'}
-    cases = [(kind, openmp, threads) for openmp, threads in labels
-             for kind in ('model', 'stock')
-             if not (kind == 'stock' and threads == 1 and openmp)]
+    cases = [('model', False, 1), ('stock', False, 1), ('model', True, 2),
+             ('stock', True, 2), ('model', True, 1)]
     runs = round_robin(cases, n, steps, reps)
     for (kind, openmp, threads), r in runs.items():
         print('# %s %s: %.3e s/step, %g evaluations/step (median of %d)'

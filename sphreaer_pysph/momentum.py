@@ -129,8 +129,8 @@ class ArtificialViscosity(Equation):
     The force is PySPH's ``MonaghanArtificialViscosity`` term for term (the
     same arithmetic, so the same bits). The time step needs the same
     :math:`\mu_{ij}` over the same pairs, so it is recorded here, as PySPH's
-    own ``MomentumEquation`` does, instead of in a second pass over the
-    pairs (8 % of a force evaluation, docs/performance.md);
+    own ``MomentumEquation`` does, instead of computed again for every pair
+    by a second equation (8 % of a force evaluation, docs/performance.md);
     ``timestep.TimeStepCriteria`` adds eq. (21) after the forces.
     """
 

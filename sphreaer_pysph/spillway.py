@@ -561,6 +561,7 @@ class SpillwayScene(Application):
         a = np.radians(self.geometry.chute_angle)
         g_slope = -s.gy*np.sin(a)
         if o.warm_start_film == 'viscous':
+            # o.dp: the scheme gets its dp (and h0) only in configure_scheme
             nu = s.alpha*s.hdx*o.dp*s.c0_water/8.0
             return (3.0*nu*o.q/g_slope)**(1.0/3.0)
         return (self.friction_factor*o.q*o.q/(8.0*g_slope))**(1.0/3.0)
