@@ -28,15 +28,14 @@ sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 VARIANTS = (
     ('full', ()),
     ('pressure gradient', ('PressureGradientTwoPhase',)),
-    ('artificial viscosity (with the time step\'s mu_ij)',
-     ('ArtificialViscosity',)),
+    ('artificial viscosity', ('MonaghanArtificialViscosity',)),
     ('continuity', ('ContinuityEquation',)),
     ('DO (advection, diffusion, counts, source)',
      ('DOAdvection', 'DODiffusion', 'FluidNeighbourCount',
       'InterfacialSource')),
     ('cohesion', ('Cohesion',)),
     ('XSPH', ('XSPHCorrectionForLeapFrog',)),
-    ('force time-step criterion', ('TimeStepCriteria',)),
+    ('time-step criteria', ('TimeStepCriteria',)),
 )
 
 

@@ -1,21 +1,19 @@
 """Mass and momentum of the two phases: eqs. (4)-(9) and (12) of Wan et al.
 
-PySPH already has most terms that the paper uses unchanged, and they are
+PySPH already has the terms that the paper uses unchanged, and they are
 re-exported here under the paper's names:
 
 * eq. (4), continuity in the :math:`m_j/\\rho_j` form:
   ``pysph.sph.wc.transport_velocity.ContinuityEquation``;
 * eqs. (7)-(8), Monaghan's artificial viscosity with
   :math:`\\eta^2 = 0.01 h^2`:
-  ``pysph.sph.basic_equations.MonaghanArtificialViscosity``, which the
-  scheme uses as :class:`ArtificialViscosity` (below);
+  ``pysph.sph.basic_equations.MonaghanArtificialViscosity``;
 * eq. (9), XSPH (the correction only, the steps add it to ``u``):
   ``pysph.sph.basic_equations.XSPHCorrectionForLeapFrog``;
 * gravity: ``pysph.sph.basic_equations.BodyForce``.
 
 The pressure gradient across a 1000:1.09 interface and the cohesion of the
-air are written here, and the artificial viscosity once more, term for term,
-so that its pass over the pairs also records the time step's mu_ij.
+air are written here.
 """
 from pysph.sph.equation import Equation
 from pysph.sph.basic_equations import (  # noqa: F401
@@ -108,63 +106,3 @@ class Cohesion(Equation):
         d_au[d_idx] += tmp*DWIJ[0]
         d_av[d_idx] += tmp*DWIJ[1]
         d_aw[d_idx] += tmp*DWIJ[2]
-
-
-class ArtificialViscosity(Equation):
-    r"""**Artificial viscosity**, eqs. (7)-(8) (Monaghan 1992), and the
-    velocity of the viscous time-step criterion, eq. (22)
-
-    .. math::
-
-        \left.\frac{d\mathbf{u}_i}{dt}\right|_\Pi = -\sum_j m_j \Pi_{ij}
-        \nabla_i W_{ij}, \qquad
-        \Pi_{ij} = \begin{cases} \dfrac{-\alpha \bar c_{ij} \mu_{ij} +
-        \beta \mu_{ij}^2}{\bar\rho_{ij}} & \mathbf{u}_{ij}\cdot
-        \mathbf{r}_{ij} < 0 \\ 0 & \text{otherwise} \end{cases}, \qquad
-        \mu_{ij} = \frac{h\,\mathbf{u}_{ij}\cdot\mathbf{r}_{ij}}
-                        {r_{ij}^2 + \eta^2}
-
-    and ``dt_cfl`` :math:`= \max(c_i, \max_j c_i + |\mu_{ij}|)`.
-
-    The force is PySPH's ``MonaghanArtificialViscosity`` term for term (the
-    same arithmetic, so the same bits). The time step needs the same
-    :math:`\mu_{ij}` over the same pairs, so it is recorded here, as PySPH's
-    own ``MomentumEquation`` does, instead of computed again for every pair
-    by a second equation (8 % of a force evaluation, docs/performance.md);
-    ``timestep.TimeStepCriteria`` adds eq. (21) after the forces.
-    """
-
-    def __init__(self, dest, sources, alpha=1.0, beta=1.0):
-        r"""
-        Parameters
-        ----------
-        alpha : float
-            the linear (shear and bulk) coefficient of eq. (8)
-        beta : float
-            the quadratic coefficient, for shocks
-        """
-        self.alpha = alpha
-        self.beta = beta
-        super(ArtificialViscosity, self).__init__(dest, sources)
-
-    def initialize(self, d_idx, d_cs, d_au, d_av, d_aw, d_dt_cfl):
-        d_au[d_idx] = 0.0
-        d_av[d_idx] = 0.0
-        d_aw[d_idx] = 0.0
-        d_dt_cfl[d_idx] = d_cs[d_idx]
-
-    def loop(self, d_idx, s_idx, d_cs, d_au, d_av, d_aw, d_dt_cfl, s_m,
-             s_cs, VIJ, XIJ, HIJ, R2IJ, RHOIJ1, EPS, DWIJ):
-        vijdotxij = VIJ[0]*XIJ[0] + VIJ[1]*XIJ[1] + VIJ[2]*XIJ[2]
-        muij = (HIJ * vijdotxij)/(R2IJ + EPS)
-        d_dt_cfl[d_idx] = max(d_dt_cfl[d_idx], d_cs[d_idx] + fabs(muij))
-
-        piij = 0.0
-        if vijdotxij < 0:
-            cij = 0.5 * (d_cs[d_idx] + s_cs[s_idx])
-            piij = -self.alpha*cij*muij + self.beta*muij*muij
-            piij = piij*RHOIJ1
-
-        d_au[d_idx] += -s_m[s_idx] * piij * DWIJ[0]
-        d_av[d_idx] += -s_m[s_idx] * piij * DWIJ[1]
-        d_aw[d_idx] += -s_m[s_idx] * piij * DWIJ[2]

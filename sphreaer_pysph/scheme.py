@@ -8,7 +8,7 @@ from .eos import TaitEOSBackground
 from .inflow import BufferStep
 from .integrator import FluidDOStep, FluidStep, FrozenDOStep, VerletIntegrator
 from .momentum import (BodyForce, Cohesion, ContinuityEquation,
-                       ArtificialViscosity, PressureGradientSinglePhase,
+                       MonaghanArtificialViscosity, PressureGradientSinglePhase,
                        PressureGradientTwoPhase, XSPHCorrection)
 from .oxygen import (DOAdvection, DODiffusion, FluidNeighbourCount,
                      InterfacialSource)
@@ -446,7 +446,7 @@ class ReaerationScheme(Scheme):
                         self.water_continuity == 'water-walls'
                         else everything)),
                     pressure_gradient(dest=name, sources=everything),
-                    ArtificialViscosity(
+                    MonaghanArtificialViscosity(
                         dest=name, sources=everything,
                         alpha=self.alpha_of(name),
                         beta=self.beta),
@@ -459,7 +459,8 @@ class ReaerationScheme(Scheme):
                                                eps=self.xsph_eps))
                 if name == water and self.oxygen:
                     pairwise.extend(self._oxygen_equations(moving=True))
-                pairwise.append(TimeStepCriteria(dest=name, sources=None))
+                pairwise.append(TimeStepCriteria(dest=name,
+                                                 sources=everything))
         else:
             pairwise.extend(self._oxygen_equations(moving=False))
         groups.append(Group(equations=pairwise))

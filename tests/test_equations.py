@@ -26,8 +26,7 @@ from pysph.tools.sph_evaluator import SPHEvaluator
 from sphreaer_pysph.boundaries import WallPressureFromFluid, WallTaitEOS
 from sphreaer_pysph.eos import TaitEOSBackground
 from sphreaer_pysph.momentum import (
-    ArtificialViscosity, BodyForce, Cohesion, ContinuityEquation,
-    MonaghanArtificialViscosity,
+    BodyForce, Cohesion, ContinuityEquation, MonaghanArtificialViscosity,
     PressureGradientSinglePhase, PressureGradientTwoPhase, XSPHCorrection,
 )
 from sphreaer_pysph.oxygen import (
@@ -501,10 +500,10 @@ def test_wall_pressure_from_fluid(state):
 
 
 def test_continuity_viscosity_xsph_timestep(state):
-    """ContinuityEquation (eq. 4, fluids and wall), ArtificialViscosity
-    (eqs. 7-8, and dt_cfl = max(c_i, max_j c_i + |mu_ij|) of eq. 22),
-    XSPHCorrection (eq. 9, correction only, in ax, ay) and TimeStepCriteria
-    (dt_force = |a|^2, eq. 21), with the scheme's pairings."""
+    """ContinuityEquation (eq. 4, fluids and wall), MonaghanArtificialViscosity
+    (eqs. 7-8), XSPHCorrection (eq. 9, correction only, in ax, ay) and
+    TimeStepCriteria (dt_cfl = max(c_i, max_j c_i + |mu_ij|),
+    dt_force = |a|^2), with the scheme's pairings."""
     alpha, beta, eps = 0.24, 0.7, 0.3
     arrays = make_arrays(state)
     for pa in arrays.values():   # garbage that must be overwritten
@@ -518,11 +517,11 @@ def test_continuity_viscosity_xsph_timestep(state):
     eqs = [ContinuityEquation(dest='wall', sources=list(FLUIDS))]
     for name in FLUIDS:
         eqs += [
-            ArtificialViscosity(dest=name, sources=list(ALL),
-                                alpha=alpha, beta=beta),
+            MonaghanArtificialViscosity(dest=name, sources=list(ALL),
+                                        alpha=alpha, beta=beta),
             ContinuityEquation(dest=name, sources=list(ALL)),
             XSPHCorrection(dest=name, sources=[name], eps=eps),
-            TimeStepCriteria(dest=name, sources=None),
+            TimeStepCriteria(dest=name, sources=list(ALL)),
         ]
     evaluate(arrays, eqs)
 
@@ -547,25 +546,6 @@ def test_continuity_viscosity_xsph_timestep(state):
                      name + ' dt_force')
         # the velocities were not changed (XSPH stores only the correction)
         assert np.all(get(pa, 'u') == state[name]['u'])
-
-
-def test_artificial_viscosity_is_pysphs_to_the_bit(state):
-    """ArtificialViscosity's force is PySPH's MonaghanArtificialViscosity
-    bit for bit (it only adds dt_cfl to the same pass)."""
-    alpha, beta = 0.24, 0.7
-    out = {}
-    for cls in (ArtificialViscosity, MonaghanArtificialViscosity):
-        arrays = make_arrays(state)
-        evaluate(arrays, [cls(dest=name, sources=list(ALL), alpha=alpha,
-                              beta=beta) for name in FLUIDS])
-        out[cls] = dict((name, (get(arrays[name], 'au'),
-                                get(arrays[name], 'av')))
-                        for name in FLUIDS)
-    for name in FLUIDS:
-        for ours, pysphs in zip(out[ArtificialViscosity][name],
-                                out[MonaghanArtificialViscosity][name]):
-            assert np.max(np.abs(pysphs)) > 0.0
-            assert np.array_equal(ours, pysphs), name
 
 
 def test_pressure_gradient_two_phase_and_body_force(state):

@@ -28,7 +28,7 @@ def arrays():
 DO_CLASSES = {'DOAdvection', 'DODiffusion', 'FluidNeighbourCount',
               'InterfacialSource'}
 MOMENTUM_CLASSES = {'BodyForce', 'ContinuityEquation',
-                    'PressureGradientTwoPhase', 'ArtificialViscosity',
+                    'PressureGradientTwoPhase', 'MonaghanArtificialViscosity',
                     'XSPHCorrection', 'XSPHCorrectionForLeapFrog',
                     'TimeStepCriteria', 'Cohesion'}
 
@@ -37,12 +37,12 @@ def test_full_model():
     eqs = equations_by_dest(make_scheme())
     assert eqs['water'] == [
         'TaitEOSBackground', 'BodyForce', 'ContinuityEquation',
-        'PressureGradientTwoPhase', 'ArtificialViscosity',
+        'PressureGradientTwoPhase', 'MonaghanArtificialViscosity',
         'XSPHCorrectionForLeapFrog', 'DOAdvection', 'DODiffusion',
         'FluidNeighbourCount', 'InterfacialSource', 'TimeStepCriteria']
     assert eqs['air'] == [
         'TaitEOSBackground', 'BodyForce', 'ContinuityEquation',
-        'PressureGradientTwoPhase', 'ArtificialViscosity',
+        'PressureGradientTwoPhase', 'MonaghanArtificialViscosity',
         'Cohesion', 'XSPHCorrectionForLeapFrog', 'TimeStepCriteria']
     assert eqs['wall'] == ['WallTaitEOS', 'ContinuityEquation']
     # Two groups: the EOS (no neighbours) and one pass with every pair term.
@@ -185,7 +185,7 @@ def test_alpha_per_phase(alpha_air, expected):
     scheme = make_scheme(alpha=0.1, alpha_air=alpha_air)
     av = dict((eq.dest, eq.alpha) for group in scheme.get_equations()
               for eq in group.equations
-              if type(eq).__name__ == 'ArtificialViscosity')
+              if type(eq).__name__ == 'MonaghanArtificialViscosity')
     assert av == {'water': 0.1, 'air': expected}
 
 
