@@ -136,8 +136,12 @@ def test_cheng_do_bounded_and_phases_kept(cheng_run):
     [Cu, Cs] up to the density ratios of the weakly compressible water:
     Cu rho_min(t)/rho_max(0) <= C <= Cs rho_max(t)/rho_min(0)."""
     files = get_files(str(cheng_run))
-    # copies: a ParticleArray's arrays die with it
-    first = load(files[0])['arrays']['water'].get('rho').copy()
+    # ParticleArray.get returns a view that does not own its data, and a
+    # chained load(...)[...][...].get(...) frees the array before .copy()
+    # reads it (CI of 649f935 read a zero there): keep the arrays alive
+    first_arrays = load(files[0])['arrays']
+    first = first_arrays['water'].get('rho').copy()
+    assert first.min() > 0.0
     last = load(files[-1])['arrays']
     w = last['water']
     C, rho = w.get('C'), w.get('rho')
