@@ -103,6 +103,7 @@ class RunRecord(Tool):
         if self.app.rank == 0:
             self.particle_steps = record['particle_steps']
             self.source.total = record.get('do_source') or 0.0
+            self.source.exchange = record.get('do_exchange') or 0.0
             self.flow.resume(record)
 
     def pre_step(self, solver):
@@ -156,6 +157,7 @@ class RunRecord(Tool):
             t=t, step=step, wall_time=time.time() - self.start,
             particle_steps=self._total(solver, self.particle_steps),
             do_source=self._total(solver, self.source.total),
+            do_exchange=self._total(solver, self.source.exchange),
             **self._contents(solver), **b))
         path = os.path.join(self.app.output_dir, BUDGET_FILE)
         if self.app.rank == 0:
@@ -803,10 +805,15 @@ class SpillwayScene(Application):
                 do0 = 1e3*float(np.sum(w.get('m')*w.get('C')/w.get('rho')))
             stored = last['do_stored'] - do0
             source = last.get('do_source')
+            # None for a record from before the exchange was metered
+            # (its closure holds the exchange)
+            exchange = last.get('do_exchange')
             out['do'] = dict(do_in=last['do_in'], do_out=last['do_out'],
-                             source=source, stored_change=stored,
+                             source=source, exchange=exchange,
+                             stored_change=stored,
                              closure=None if source is None else
-                             last['do_in'] + source - last['do_out'] - stored,
+                             last['do_in'] + source + (exchange or 0.0) -
+                             last['do_out'] - stored,
                              units='mg per m of width', t=last['t'])
         return out
 

@@ -132,3 +132,5 @@ def test_do_budget_closes_with_the_source(tmp_path):
     change = 1e3*(do_content(last) - do_content(first))
     assert app.source.total > 0
     assert change == pytest.approx(app.source.total, rel=1e-9)
+    # no buffers: the transport between water particles adds nothing
+    assert abs(app.source.exchange) <= 1e-9*app.source.total

@@ -119,11 +119,12 @@ def test_cheng_short_run_writes_results(cheng_run):
     for p in res['points']:
         assert set(p) >= {'x', 'y', 'do', 'wet_fraction'}
     _check_budgets(res)
-    # DO: in + source - out = stored change, up to the one-sided exchange
-    # with the frozen buffers (measured 2.3e-5 of the source at 6 ms)
+    # DO: in + source + exchange - out = stored change, to round-off
+    # (measured 3.6e-14 mg/m; the exchange with the buffers, which the
+    # closure held before stop 14, is -7.8e-3 of 33.5 mg/m at 6 ms)
     do = res['budgets']['do']
-    assert do['source'] > 0
-    assert abs(do['closure']) <= 1e-3*do['source']
+    assert do['source'] > 0 and do['exchange'] is not None
+    assert abs(do['closure']) <= 1e-9*do['source']
     assert res['discharge']['q'] == 0.0168
     for png in ('snapshot.png', 'do_profile.png'):
         assert (cheng_run/png).stat().st_size > 1000
