@@ -1,7 +1,7 @@
 """What accuracy costs in time: Cheng's spillway over dp and the cost levers
 of shared/notes/model.md (issue 4), as an automan study.
 
-    python studies/accuracy_cost.py ChengCost       # 1 s per case
+    python studies/accuracy_cost.py ChengCost       # 5 s per case
     python studies/accuracy_cost.py ChengLeverCost  # 10 ms: the costs only
     python studies/accuracy_cost.py Smoke           # 5 ms: checks the study
 
@@ -14,14 +14,21 @@ r'' error, wall time, particle-steps, steps) to
 ``docs/accuracy_cost_table.md`` and the plot of error against wall time to
 ``docs/figures/accuracy_cost.png``, which docs/accuracy_cost.md discusses.
 
-The levers (each against the baseline at dp = 0.006):
+``ChengCost`` runs each case the way the first steady two-phase record was
+made (docs/validation.md, item 7): the viscous warm start, the paper's
+walls, alpha = 0.1, 5 s of flow averaged over 4.2-5.0 s (the film takes
+2.7 s from the crest to the toe), with dp = 0.008 as the baseline (the
+finest this machine runs in a session: about 3.5 hours on 2 threads). Its
+baseline case is the command of the pre-registered record
+``docs/validation/cheng_dp008_viscous_film_dynamic_walls_5s.json``.
+The levers, each against that baseline:
 
 * resolution: dp = 0.008, 0.006, 0.004 (the paper's);
 * the air's sound speed: the paper's B_air = B_water against c_air = 40 m/s
   (which needs ``--water-continuity water-walls``, docs/theory.md 19);
 * the air: a duct 1.6 dc deep over the flow against a deeper one (3.2 dc,
   towards the paper's box of air);
-* the start: warm (water on the chute) against dry;
+* the start: the viscous film against the skimming layer and a dry chute;
 * the time step: CFL 0.2 (eq. 23) against 0.3 (the stability margins of
   docs/stability.md);
 * the artificial viscosity: alpha = 0.1 against 0.01, the two ends of the
@@ -51,38 +58,46 @@ def sphreaer():
 
 
 class ChengCost(Problem):
-    """The Cheng case over the levers, 1 s of flow averaged over the last
-    0.2 s."""
+    """The Cheng case over the levers, 5 s of flow from the viscous warm
+    start, averaged over 4.2-5.0 s."""
     # adds `-d <case folder>`; a case is done when its .info says completed
     task_cls = PySPHTask
-    tf = 1.0
-    average_from = 0.8
+    tf = 5.0
+    average_from = 4.2
     output_interval = 0.02
     #: cores automan reserves per case (each case runs on one thread)
     n_core = 1
+    #: the options of every case
+    fixed = '--sigma-K 500'
+    #: the baseline's own options (the levers change them)
+    baseline = dict(dp=0.008, warm_start_film='viscous',
+                    wall_pressure='dynamic')
     #: name -> the options that differ from the baseline
     levers = {
-        'dp0.006': {},
-        'dp0.008': dict(dp=0.008),
+        'dp0.008': {},
+        'dp0.006': dict(dp=0.006),
         'dp0.004': dict(dp=0.004),
         'soft_air': dict(c0_air=40.0, water_continuity='water-walls'),
         'deep_air': dict(air_band=0.098),
+        'skimming_start': dict(warm_start_film='skimming'),
         'dry_start': dict(no_warm_start=None),
         'cfl0.3': dict(cfl=0.3),
         'alpha0.01': dict(alpha=0.01),
     }
+    #: the case that the cost table divides by
+    reference = 'dp0.008'
 
     def get_name(self):
         return 'accuracy_cost'
 
     def setup(self):
-        base = ('%s run cheng_spillway --continue --sigma-K 500 --tf %g '
+        base = ('%s run cheng_spillway --continue %s --tf %g '
                 '--output-interval %g --average-from %g' % (
-                    sphreaer(), self.tf, self.output_interval,
+                    sphreaer(), self.fixed, self.tf, self.output_interval,
                     self.average_from))
         self.cases = []
         for name, options in self.levers.items():
-            params = dict(dp=0.006)
+            params = dict(self.baseline)
             params.update(options)
             self.cases.append(Simulation(
                 root=self.input_path(name), base_command=base,
@@ -104,8 +119,8 @@ class Smoke(ChengCost):
     tf = 0.005
     average_from = 0.0
     output_interval = 0.0025
-    levers = {'dp0.008': dict(dp=0.008),
-              'dry_start': dict(dp=0.008, no_warm_start=None)}
+    levers = {'dp0.008': {},
+              'dry_start': dict(no_warm_start=None)}
 
     def get_name(self):
         return 'accuracy_cost_smoke'
@@ -122,12 +137,26 @@ class ChengLeverCost(ChengCost):
     and particle-steps per second (docs/accuracy_cost.md). Their errors
     mean nothing (10 ms); the costs are those of the flow's first
     moments, before the fast water compresses the air and the air's time
-    step falls (docs/performance.md)."""
+    step falls (docs/performance.md). Kept as it was run (commit f313908,
+    docs/accuracy_cost_levers_table.md): dp = 0.006 and the skimming
+    warm start as the baseline, before the viscous film existed."""
     tf = 0.01
     average_from = 0.0
     output_interval = 0.005
     #: one case at a time, so that the cases are timed alike
     n_core = 2
+    baseline = dict(dp=0.006)
+    levers = {
+        'dp0.006': {},
+        'dp0.008': dict(dp=0.008),
+        'dp0.004': dict(dp=0.004),
+        'soft_air': dict(c0_air=40.0, water_continuity='water-walls'),
+        'deep_air': dict(air_band=0.098),
+        'dry_start': dict(no_warm_start=None),
+        'cfl0.3': dict(cfl=0.3),
+        'alpha0.01': dict(alpha=0.01),
+    }
+    reference = 'dp0.006'
 
     def get_name(self):
         return 'accuracy_cost_levers'
@@ -141,7 +170,7 @@ class ChengLeverCost(ChengCost):
 
 
 def write_cost_table(rows, path, problem):
-    base = dict((r['name'], r) for r in rows).get('dp0.006')
+    base = dict((r['name'], r) for r in rows).get(problem.reference)
 
     def cells(r):
         per_s = r['wall_time']/r['t_end']
@@ -153,7 +182,8 @@ def write_cost_table(rows, path, problem):
     _write_markdown_table(
         rows, path, problem, ['particles', 'steps per s of flow',
                               'wall time per s of flow (h)',
-                              'against dp0.006', 'particle-steps/s'], cells)
+                              'against %s' % problem.reference,
+                              'particle-steps/s'], cells)
 
 
 def _write_markdown_table(rows, path, problem, columns, cells):

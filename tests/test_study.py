@@ -61,3 +61,22 @@ def test_tables_are_written(tmp_path):
     # the baseline against itself, and its wall time per second of flow
     assert '| 1.00 |' in b[4]
     assert '%.2f' % (rec['wall_time']/rec['t_end']/3600) in b[4]
+
+
+def test_cost_study_baseline_is_the_preregistered_5s_run():
+    """ChengCost's baseline is the run of the pre-registered 5 s record
+    (the same options, end and window), so that the record prices it."""
+    sys.path.insert(0, HERE)
+    from test_validation_record import PREREGISTERED
+    options, t_end, t_from = PREREGISTERED[
+        'cheng_dp008_viscous_film_dynamic_walls_5s.json']
+    study = accuracy_cost.ChengCost
+    assert study.levers[study.reference] == {}
+    assert study.baseline['dp'] == 0.008
+    for key in ('wall_pressure', 'warm_start_film'):
+        assert study.baseline[key] == options[key]
+    assert (study.tf, study.average_from) == (t_end, t_from)
+    # alpha = 0.1 and no separate air alpha: the scene's defaults
+    assert 'alpha' not in study.baseline and options['alpha'] == 0.1
+    assert options['alpha_air'] is None
+    assert '--sigma-K 500' in study.fixed
