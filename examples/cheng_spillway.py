@@ -32,6 +32,10 @@ class ChengScene(SpillwayScene):
     # The paper's tank is Hs = 0.8 m deep; 0.1 m gives the same flow over
     # the crest for 1/8 of the reservoir's particles (docs/scenes.md).
     default_tank_depth = 0.1
+    # From the skimming layer the two-phase chute flow stalls; from the
+    # laminar film of the artificial viscosity it carries q steadily
+    # (docs/validation.md, item 7; docs/scenes.md, Warm start).
+    default_warm_start_film = 'viscous'
     Cu = ChengSpillway.Cu       # Table 2
     Cs = ChengSpillway.Cs       # Table 2
     c0_water = 35.0             # Table 3

@@ -238,6 +238,8 @@ class SpillwayScene(Application):
     default_tf = 2.0
     #: normal depth of the air duct above the pseudo-bottom, in dc
     default_air_band = 1.6
+    #: the warm start's layer on the chute (``--warm-start-film``)
+    default_warm_start_film = 'skimming'
     #: depth of the reservoir (m)
     default_tank_depth = None
     #: DO of the inflow (mg/L) and saturation (mg/L)
@@ -291,7 +293,8 @@ class SpillwayScene(Application):
                           'the steady flow) instead of a dry chute.')
         group.add_argument(
             '--warm-start-film', dest='warm_start_film',
-            choices=['skimming', 'viscous'], default='skimming',
+            choices=['skimming', 'viscous'],
+            default=self.default_warm_start_film,
             help='Depth of the warm start\'s layer on the chute: the '
             'uniform skimming flow of a stepped chute (friction factor '
             'f = 0.2) or the laminar film that the water\'s artificial '

@@ -77,6 +77,11 @@ def test_record_command_reproduces_its_parameters(path):
         option = '--' + key.replace('_', '-')
         if option not in args:
             args += [option, kind]
+    # Likewise the warm start's film: the skimming layer was Cheng's
+    # default until stop 14
+    if '--warm-start-film' not in args:
+        args += ['--warm-start-film',
+                 rec['parameters'].get('warm_start_film', 'skimming')]
     app = scene()
     app.args = args
     app._parse_command_line(force=True)
