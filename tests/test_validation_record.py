@@ -155,6 +155,9 @@ PREREGISTERED = {
     'cheng_dp008_viscous_film_dynamic_walls_5s.json': (
         dict(wall_pressure='dynamic', alpha=0.1, alpha_air=None,
              warm_start_film='viscous'), 5.0, 4.2),
+    'cheng_dp008_viscous_film_dynamic_walls_5s_theta_fit.json': (
+        dict(wall_pressure='dynamic', alpha=0.1, alpha_air=None,
+             warm_start_film='viscous'), 5.0, 4.2),
 }
 
 
@@ -326,3 +329,47 @@ def test_chanson_overfall_record_reaches_q():
         rec = json.load(f)
     assert abs(rec['discharge']['crest_error']) <= 0.05
     assert abs(rec['discharge']['outflow_error']) <= 0.05
+
+
+#: Issue 4's protocol for theta of eq. (20), written in stop 14 while the
+#: 5 s run was at 2.3 s, before its r'' was known: theta is fitted on r''
+#: alone (Table 5's experiment, 1.78) of the settled 5 s record, by
+#: ``probes.fit_theta``; the check is a run from t = 0 with that theta
+#: (``--theta``, 4 significant digits) and the 5 s record's command
+#: otherwise. Its DO at points 2-6 are predictions; its r'' tests the
+#: fit's log-linear law.
+THETA_FITTED_ON = 'cheng_dp008_viscous_film_dynamic_walls_5s.json'
+THETA_CHECK = 'cheng_dp008_viscous_film_dynamic_walls_5s_theta_fit.json'
+
+
+def _theta_records():
+    recs = []
+    for name in (THETA_FITTED_ON, THETA_CHECK):
+        path = os.path.join(HERE, '..', 'docs', 'validation', name)
+        if not os.path.exists(path):
+            pytest.skip('%s is not committed (the run has not finished)'
+                        % name)
+        with open(path) as f:
+            recs.append(json.load(f))
+    return recs
+
+
+def test_theta_check_runs_the_fitted_theta():
+    """The check record's theta is the one fitted on the 5 s record's r'',
+    and every other model parameter is that record's."""
+    fitted_on, check = _theta_records()
+    p0, p1 = fitted_on['parameters'], check['parameters']
+    theta_fit = probes.fit_theta(p0['theta'], fitted_on['r_double_prime'])
+    assert p1['theta'] == pytest.approx(theta_fit, rel=1e-3)
+    for key in set(p0) - {'theta', 'openmp', 'output_interval'}:
+        assert p1.get(key) == p0[key], key
+
+
+def test_theta_check_meets_issue4_bounds():
+    """Issue 4's goal on the check run (at dp = 0.008 here, not yet the
+    paper's 0.004): Table 4 mean |error| at most 8.8 %, every point
+    within 15 %, r'' within 6 % of Table 5's 1.78."""
+    _, check = _theta_records()
+    assert check['table4']['mean_abs'] <= 0.088
+    assert check['table4']['worst_abs'] <= 0.15
+    assert abs(check['r_double_prime_error']) <= 0.06
