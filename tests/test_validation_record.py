@@ -373,3 +373,36 @@ def test_theta_check_meets_issue4_bounds():
     assert check['table4']['mean_abs'] <= 0.088
     assert check['table4']['worst_abs'] <= 0.15
     assert abs(check['r_double_prime_error']) <= 0.06
+
+
+#: Pre-registered in stop 14, before the run was started: the Chanson
+#: chute from the viscous warm start (54.7 mm, the film of the water's
+#: artificial viscosity; the skimming layer's two-phase record above missed
+#: q by 6-7 %), with the scene's outlets otherwise:
+#:
+#:   sphreaer run chanson_chute --dp 0.008 --tf 2.4 --output-interval 0.02
+#:       --average-from 2.0 --warm-start-film viscous --openmp --continue
+#:       -d <folder>
+#:
+#: The check is the one of the records above: over 2.0-2.4 s the
+#: discharge over the weir and the outflow within 5 % of q, both budgets
+#: closed, air leaving at the toe.
+CHANSON_VISCOUS = os.path.join(HERE, '..', 'docs', 'validation', 'chanson',
+                               'chanson_dp008_viscous_film_2p4s.json')
+
+
+@pytest.mark.skipif(not os.path.exists(CHANSON_VISCOUS),
+                    reason='the viscous-film Chanson record is not committed')
+def test_chanson_viscous_film_record_reaches_q():
+    with open(CHANSON_VISCOUS) as f:
+        rec = json.load(f)
+    p = rec['parameters']
+    assert rec['case'] == 'chanson' and p['air_phase'] is True
+    assert p['warm_start_film'] == 'viscous' and p['dp'] == 0.008
+    assert rec['t_end'] == pytest.approx(2.4)
+    assert rec['averaging']['t_from'] >= 2.0 - 1e-9
+    for phase in ('water', 'air'):
+        assert abs(rec['budgets'][phase]['closure']) < 1e-9
+    assert rec['budgets']['air']['mass_out'] > 0.01
+    assert abs(rec['discharge']['crest_error']) <= 0.05
+    assert abs(rec['discharge']['outflow_error']) <= 0.05
