@@ -226,6 +226,11 @@ def git_commit():
     return out.stdout.strip() + ('-dirty' if dirty.stdout.strip() else '')
 
 
+#: PySPH neighbour searches that segfault on the spillway scenes (measured
+#: in stop 14, Cheng at dp = 0.008, in the first steps; the others ran)
+CRASHING_NNPS = ('sfc', 'strat_sfc')
+
+
 class SpillwayScene(Application):
     """A spillway with a steady two-phase inflow and an outflow (module
     docstring). Subclasses set the class attributes below and
@@ -372,6 +377,12 @@ class SpillwayScene(Application):
                 0 <= o.average_from < self.final_time:
             raise InputError('--average-from must be in [0, tf = %g), got %r'
                              % (self.final_time, o.average_from))
+        if getattr(o, 'nnps', 'll') in CRASHING_NNPS:
+            raise InputError(
+                '--nnps %s: PySPH 1.0b2\'s space-filling-curve searches '
+                '(%s) crash these scenes with a segmentation fault; use the '
+                'default ll, or sh, esh, strat_hash, tree, comp_tree, box, ci'
+                % (o.nnps, ', '.join(CRASHING_NNPS)))
         if o.reset_wall_density and self.scheme.wall_pressure != 'dynamic':
             raise InputError('--reset-wall-density resets the continuity '
                              'density of --wall-pressure dynamic; walls '

@@ -37,6 +37,9 @@ def sphreaer(*args, timeout=900):
     ('cheng_spillway', ['--average-from', '5'], '--average-from'),
     ('cheng_spillway', ['--wall-pressure', 'fluid', '--reset-wall-density'],
      '--reset-wall-density'),
+    # PySPH's space-filling-curve searches segfault on these scenes
+    ('cheng_spillway', ['--nnps', 'sfc'], '--nnps'),
+    ('chanson_chute', ['--nnps', 'strat_sfc'], '--nnps'),
 ])
 def test_bad_input_one_line_before_compiling(tmp_path, name, args, word):
     out = tmp_path/'out'
