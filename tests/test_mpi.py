@@ -399,3 +399,7 @@ def test_cheng_scene_on_two_ranks(tmp_path, walls):
     for r in (r1, r2):
         for phase in ('water', 'air'):
             assert abs(r['budgets'][phase]['closure']) < 1e-9
+        # the DO budget too: source and buffer exchange summed over ranks
+        do = r['budgets']['do']
+        assert do['source'] > 0
+        assert abs(do['closure']) <= 1e-9*do['source']
