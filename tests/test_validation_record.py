@@ -141,23 +141,21 @@ def test_steady_record_discharge_over_the_crest():
 #:
 #: The bounds are those of the crest check above, the outflow's of the
 #: Chanson checks, and the order of Table 4's experiment.
+#: the options of the viscous-film runs (alpha = 0.1 for both phases)
+_VISCOUS = dict(alpha=0.1, alpha_air=None, warm_start_film='viscous')
 PREREGISTERED = {
     'cheng_dp006_fluid_walls_1s.json': (
         dict(wall_pressure='fluid', alpha=0.01, alpha_air=0.1), 1.0, 0.8),
     'cheng_dp008_fluid_walls_1s.json': (
         dict(wall_pressure='fluid', alpha=0.01, alpha_air=0.1), 1.0, 0.8),
     'cheng_dp008_viscous_film_fluid_walls_2s.json': (
-        dict(wall_pressure='fluid', alpha=0.1, alpha_air=None,
-             warm_start_film='viscous'), 2.0, 1.6),
+        dict(_VISCOUS, wall_pressure='fluid'), 2.0, 1.6),
     'cheng_dp008_viscous_film_dynamic_walls_2s.json': (
-        dict(wall_pressure='dynamic', alpha=0.1, alpha_air=None,
-             warm_start_film='viscous'), 2.0, 1.6),
+        dict(_VISCOUS, wall_pressure='dynamic'), 2.0, 1.6),
     'cheng_dp008_viscous_film_dynamic_walls_5s.json': (
-        dict(wall_pressure='dynamic', alpha=0.1, alpha_air=None,
-             warm_start_film='viscous'), 5.0, 4.2),
+        dict(_VISCOUS, wall_pressure='dynamic'), 5.0, 4.2),
     'cheng_dp008_viscous_film_dynamic_walls_5s_theta_fit.json': (
-        dict(wall_pressure='dynamic', alpha=0.1, alpha_air=None,
-             warm_start_film='viscous'), 5.0, 4.2),
+        dict(_VISCOUS, wall_pressure='dynamic'), 5.0, 4.2),
 }
 
 
