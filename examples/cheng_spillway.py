@@ -33,8 +33,9 @@ class ChengScene(SpillwayScene):
     # the crest for 1/8 of the reservoir's particles (docs/scenes.md).
     default_tank_depth = 0.1
     # From the skimming layer the two-phase chute flow stalls; from the
-    # laminar film of the artificial viscosity it carries q steadily
-    # (docs/validation.md, item 7; docs/scenes.md, Warm start).
+    # laminar film of the artificial viscosity it carried q over 1.6-2.4 s
+    # before it stalled too (docs/validation.md, items 7-8; docs/scenes.md,
+    # Warm start).
     default_warm_start_film = 'viscous'
     Cu = ChengSpillway.Cu       # Table 2
     Cs = ChengSpillway.Cs       # Table 2

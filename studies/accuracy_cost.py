@@ -14,8 +14,8 @@ r'' error, wall time, particle-steps, steps) to
 ``docs/accuracy_cost_table.md`` and the plot of error against wall time to
 ``docs/figures/accuracy_cost.png``, which docs/accuracy_cost.md discusses.
 
-``ChengCost`` runs each case the way the first steady two-phase record was
-made (docs/validation.md, item 7): the viscous warm start, the paper's
+``ChengCost`` runs each case the way the two-phase record of
+docs/validation.md item 7 was made: the viscous warm start, the paper's
 walls, alpha = 0.1, 5 s of flow averaged over 4.2-5.0 s (the film takes
 2.7 s from the crest to the toe), with dp = 0.008 as the baseline (the
 finest this machine runs in a session: about 3.5 hours on 2 threads). Its
