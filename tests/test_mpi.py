@@ -42,7 +42,11 @@ RUNNER = os.path.join(HERE, 'mpi_apps.py')
 GUARD_APP = os.path.join(HERE, 'guard_apps.py')
 SCRIPT = os.path.join(os.path.dirname(sys.executable), 'sphreaer')
 RANKS = 2
-TIMEOUT = 300
+#: A run's limit (s). Each takes 30-110 s on an idle 2-core machine; ci23
+#: (stop 14) hit 300 s in five of them with two long simulations beside
+#: the tests. The limit only stops a hung run (a deadlocked rank), so it
+#: has room for a loaded machine.
+TIMEOUT = 900
 
 #: The dam break with DO and the interfacial source on (so the DO content
 #: changes, through air-water pairs that straddle the ranks).

@@ -137,7 +137,13 @@ def test_steady_record_discharge_over_the_crest():
 #:   wall pressure; written on 2026-12-13 (stop 13) before both runs were
 #:   started; ``*_5s``: the paper's-walls run continued to 5 s for a
 #:   settled DO profile (its film's transit is 2.7 s), written before the
-#:   continuation started.
+#:   continuation started;
+#: * ``*_q0168_*``: the reading of Table 2's q as 0.168 m^2/s (the
+#:   critical depth 0.142 m that section 5.3 reports, "hc approximately
+#:   0.14 m, in agreement with the experimental data"; q = 0.0168 gives
+#:   0.031 m), from the viscous film at the paper's walls, with the deeper
+#:   tank and air duct that flow needs; written on 2026-12-13 (stop 15)
+#:   before the run started (the command: docs/validation.md, item 9).
 #:
 #: The bounds are those of the crest check above, the outflow's of the
 #: Chanson checks, and the order of Table 4's experiment.
@@ -156,6 +162,8 @@ PREREGISTERED = {
         dict(_VISCOUS, wall_pressure='dynamic'), 5.0, 4.2),
     'cheng_dp008_viscous_film_dynamic_walls_5s_theta_fit.json': (
         dict(_VISCOUS, wall_pressure='dynamic'), 5.0, 4.2),
+    'cheng_dp008_q0168_viscous_film_dynamic_walls_2s.json': (
+        dict(_VISCOUS, wall_pressure='dynamic', q=0.168), 2.0, 1.6),
 }
 
 

@@ -1,0 +1,99 @@
+"""The state of a spillway run's chute over time, from its output files.
+
+    python scripts/chute_state.py RUN_DIR [--every N] [--x-from 0.45]
+        [--x-to 1.38]
+
+One line per output file (every N-th): time; the chute's wall particles'
+density (median, 99th percentile, maximum, and how many are above 1,010
+kg/m^3: the dynamic walls' density ratchet of docs/scenes.md, Walls); the
+water's mass on the chute and its mean speed; and the outflow against q
+over the windows between the printed files, from ``flow_budget.json``.
+Written to see whether the chute's walls ratchet up as the viscous-film
+Cheng flow stalls (docs/validation.md, item 8).
+"""
+import argparse
+import json
+import os
+
+import numpy as np
+from pysph.solver.utils import get_files, load
+
+
+def chute_state(fname, x_from, x_to):
+    data = load(fname)
+    arrays = data['arrays']
+    t = data['solver_data']['t']
+    wall = arrays['wall']
+    wx, wrho = wall.get('x').copy(), wall.get('rho').copy()
+    on = (wx >= x_from) & (wx < x_to)
+    rho = wrho[on]
+    water = arrays['water']
+    x, m = water.get('x').copy(), water.get('m').copy()
+    u, v = water.get('u').copy(), water.get('v').copy()
+    w = (x >= x_from) & (x < x_to)
+    speed = np.sqrt(u[w]**2 + v[w]**2)
+    air = arrays['air']
+    ax, ap = air.get('x').copy(), air.get('p').copy()
+    wp = water.get('p').copy()
+    a = (ax >= x_from) & (ax < x_to)
+    return dict(t=t, wall_median=float(np.median(rho)),
+                wall_p99=float(np.percentile(rho, 99)),
+                wall_max=float(rho.max()),
+                wall_above_1010=int((rho > 1010.0).sum()),
+                water_mass=float(m[w].sum()),
+                water_speed=float(speed.mean()) if speed.size else 0.0,
+                water_p=float(np.median(wp[w])) if w.any() else 0.0,
+                air_p=float(np.median(ap[a])) if a.any() else 0.0)
+
+
+def outflow_between(budget, q, t0, t1):
+    """The water out of the domain over [t0, t1] against q (None without
+    both records)."""
+    recs = dict((round(r['t'], 9), r) for r in budget)
+    if not recs:
+        return None
+    ts = sorted(recs)
+
+    def at(t):
+        near = min(ts, key=lambda s: abs(s - t))
+        return recs[near] if abs(near - t) < 1e-6 else None
+    a, b = at(t0), at(t1)
+    if a is None or b is None or t1 <= t0:
+        return None
+    out = b['mass_out']['water'] - a['mass_out']['water']
+    return out/(1000.0*q*(t1 - t0))
+
+
+def main(argv=None):
+    parser = argparse.ArgumentParser(description=__doc__.split('\n')[0])
+    parser.add_argument('run_dir')
+    parser.add_argument('--every', type=int, default=10)
+    parser.add_argument('--x-from', type=float, default=0.45)
+    parser.add_argument('--x-to', type=float, default=1.38)
+    parser.add_argument('--q', type=float, default=0.0168,
+                        help="the scene's discharge (m^2/s; Cheng's)")
+    args = parser.parse_args(argv)
+    files = get_files(args.run_dir)[::args.every]
+    budget, q = [], args.q
+    path = os.path.join(args.run_dir, 'flow_budget.json')
+    if os.path.exists(path):
+        with open(path) as f:
+            budget = json.load(f).get('history', [])
+    print('t_s wall_rho_median wall_rho_p99 wall_rho_max walls_above_1010 '
+          'chute_water_kg_per_m chute_water_speed_m_per_s '
+          'water_p_median_Pa air_p_median_Pa outflow_over_q')
+    last_t = None
+    for fname in files:
+        s = chute_state(fname, args.x_from, args.x_to)
+        out = (outflow_between(budget, q, last_t, s['t'])
+               if q and last_t is not None else None)
+        print('%.3f %.1f %.1f %.1f %d %.2f %.3f %.0f %.0f %s' % (
+            s['t'], s['wall_median'], s['wall_p99'], s['wall_max'],
+            s['wall_above_1010'], s['water_mass'], s['water_speed'],
+            s['water_p'], s['air_p'],
+            '-' if out is None else '%.2f' % out))
+        last_t = s['t']
+
+
+if __name__ == '__main__':
+    main()

@@ -1,0 +1,36 @@
+#!/bin/bash
+# Park a long spillway run in the repository, so that a later session (on a
+# fresh machine, where /work/runs is gone) can continue it with --continue.
+#
+#   scripts/park_run.sh RUN_DIR NAME     # copy the run's resume point in
+#   scripts/park_run.sh --unpark NAME RUN_DIR   # and back, before re-running
+#
+# A resume point is what `--continue` and `sphreaer report` need: the first
+# output file (t = 0: the particle counts of results.json), the last one,
+# and flow_budget.json (the budgets' history and the segments' commands),
+# with the run's command file (RUN_DIR.cmd or RUN_DIR.sh, when there is one).
+# They go to docs/validation/resume/NAME/ (about 2 MB at dp = 0.008).
+# Output files in between are not kept: the averaging window of a record
+# must lie after the last parked output (the runs parked so far average
+# over their last 0.8 s).
+set -euo pipefail
+ROOT="$(cd "$(dirname "$0")/.." && pwd)"
+if [ "${1:-}" = "--unpark" ]; then
+    NAME=$2; RUN_DIR=$3
+    mkdir -p "$RUN_DIR"
+    cp "$ROOT/docs/validation/resume/$NAME/"*.hdf5 \
+       "$ROOT/docs/validation/resume/$NAME/flow_budget.json" "$RUN_DIR/"
+    echo "unparked $NAME into $RUN_DIR: $(ls "$RUN_DIR" | tr '\n' ' ')"
+    exit 0
+fi
+RUN_DIR=${1%/}; NAME=$2
+DEST="$ROOT/docs/validation/resume/$NAME"
+files=$(ls "$RUN_DIR"/*.hdf5 | sort)
+first=$(echo "$files" | head -1)
+last=$(echo "$files" | tail -1)
+rm -rf "$DEST"; mkdir -p "$DEST"
+cp "$first" "$last" "$RUN_DIR/flow_budget.json" "$DEST/"
+for f in "$RUN_DIR.cmd" "$RUN_DIR.sh"; do
+    if [ -f "$f" ]; then cp "$f" "$DEST/"; fi
+done
+echo "parked $RUN_DIR as $DEST: $(basename "$first") $(basename "$last")"
