@@ -12,6 +12,7 @@ Written to see whether the chute's walls ratchet up as the viscous-film
 Cheng flow stalls (docs/validation.md, item 8).
 """
 import argparse
+import glob
 import json
 import os
 
@@ -64,6 +65,16 @@ def outflow_between(budget, q, t0, t1):
     return out/(1000.0*q*(t1 - t0))
 
 
+def run_files(run_dir):
+    """The run's output files in time order (also in a folder without its
+    .info file, such as a resume point)."""
+    names = sorted(glob.glob(os.path.join(run_dir, '*.hdf5')))
+    if not names:
+        return []
+    prefix = os.path.basename(names[0]).rsplit('_', 1)[0]
+    return get_files(run_dir, prefix)
+
+
 def main(argv=None):
     parser = argparse.ArgumentParser(description=__doc__.split('\n')[0])
     parser.add_argument('run_dir')
@@ -73,7 +84,7 @@ def main(argv=None):
     parser.add_argument('--q', type=float, default=0.0168,
                         help="the scene's discharge (m^2/s; Cheng's)")
     args = parser.parse_args(argv)
-    files = get_files(args.run_dir)[::args.every]
+    files = run_files(args.run_dir)[::args.every]
     budget, q = [], args.q
     path = os.path.join(args.run_dir, 'flow_budget.json')
     if os.path.exists(path):

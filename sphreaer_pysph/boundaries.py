@@ -11,6 +11,10 @@ Two ways to give the wall particles a pressure (``--wall-pressure``):
   :class:`WallPressureFromFluid`). It has no memory, so it cannot ratchet
   (docs/scenes.md, Walls).
 
+``--wall-relaxation TAU`` adds to the dynamic walls a relaxation of their
+density towards the one extrapolated from the fluid
+(:class:`WallDensityRelaxation`), which bounds their ratchet.
+
 The fluids see the walls through the ordinary pressure gradient and
 artificial viscosity.
 """
@@ -116,3 +120,68 @@ class WallPressureFromFluid(Equation):
         ratio = max((d_p[d_idx] - self.p_b)/self.B + 1.0, 0.1)
         d_rho[d_idx] = self.rho0*pow(ratio, 1.0/self.gamma)
         d_cs[d_idx] = self.c0*pow(ratio, 0.5*(self.gamma - 1.0)/self.gamma)
+
+
+class WallDensityRelaxation(Equation):
+    r"""**Relaxation of the dynamic walls' density towards the fluids'**
+    (``--wall-relaxation TAU``; not in the paper, which has no remedy)
+
+    .. math::
+
+        \left.\frac{d\rho_w}{dt}\right|_{\rm relax} =
+            \frac{\rho_w^f - \rho_w}{\tau},
+        \qquad
+        \rho_w^f = \rho_0\left(\frac{p_w^f - p_b}{B} + 1\right)^{1/\gamma},
+
+    added to the continuity rate of eq. (4) of each dynamic wall particle,
+    with :math:`p_w^f` the pressure that :class:`WallPressureFromFluid`
+    extrapolates from the fluid neighbours (hydrostatic term included). The
+    continuity sum of a wall particle is one-sided, so where the flow turns
+    (step edges) it does not vanish in a steady flow, and with the density
+    kept at or above :math:`\rho_0` (:class:`WallTaitEOS`) the walls ratchet
+    up without bound (docs/scenes.md, Walls). The relaxation bounds that
+    drift at about rate x tau and leaves the wall's response to the fluid
+    on times shorter than tau as it was: tau -> 0 gives the walls from the
+    fluid, tau -> infinity the paper's. A wall particle with no fluid
+    neighbour keeps its continuity rate.
+    """
+
+    def __init__(self, dest, sources, rho0, B, gamma, p_b, tau, gx=0.0,
+                 gy=0.0, gz=0.0):
+        r"""
+        Parameters
+        ----------
+        rho0, B, gamma, p_b : float
+            the water's eq. (10): rest density (kg/m^3), reference and
+            background pressures (Pa), exponent
+        tau : float
+            relaxation time (s)
+        gx, gy, gz : float
+            gravity (m/s^2)
+        """
+        self.rho0 = rho0
+        self.B = B
+        self.gamma = gamma
+        self.p_b = p_b
+        self.tau = tau
+        self.gx = gx
+        self.gy = gy
+        self.gz = gz
+        super(WallDensityRelaxation, self).__init__(dest, sources)
+
+    def initialize(self, d_idx, d_p_fluid, d_wij):
+        d_p_fluid[d_idx] = 0.0
+        d_wij[d_idx] = 0.0
+
+    def loop(self, d_idx, s_idx, d_p_fluid, d_wij, s_p, s_rho, WIJ, XIJ):
+        gdotxij = self.gx*XIJ[0] + self.gy*XIJ[1] + self.gz*XIJ[2]
+        d_p_fluid[d_idx] += (s_p[s_idx] + s_rho[s_idx]*gdotxij)*WIJ
+        d_wij[d_idx] += WIJ
+
+    def post_loop(self, d_idx, d_p_fluid, d_wij, d_rho, d_arho):
+        if d_wij[d_idx] > 1e-12:
+            d_p_fluid[d_idx] = d_p_fluid[d_idx]/d_wij[d_idx]
+            # as in WallPressureFromFluid: the inverse of eq. (10)
+            ratio = max((d_p_fluid[d_idx] - self.p_b)/self.B + 1.0, 0.1)
+            rho_f = self.rho0*pow(ratio, 1.0/self.gamma)
+            d_arho[d_idx] += (rho_f - d_rho[d_idx])/self.tau

@@ -2,7 +2,8 @@
 from pysph.sph.equation import Group
 from pysph.sph.scheme import Scheme, add_bool_argument
 
-from .boundaries import WallPressureFromFluid, WallStep, WallTaitEOS
+from .boundaries import (WallDensityRelaxation, WallPressureFromFluid,
+                         WallStep, WallTaitEOS)
 from .errors import InputError
 from .eos import TaitEOSBackground
 from .inflow import BufferStep
@@ -67,6 +68,7 @@ class ReaerationScheme(Scheme):
                  xsph_eps=0.3,
                  gx=0.0, gy=-9.8, gz=0.0, pressure_form='two-phase',
                  water_continuity='all', wall_pressure='dynamic',
+                 wall_relaxation=None,
                  air_phase=True, oxygen=True, hydrodynamics=True,
                  D_mol=2.0e-9, Cs=10.48, theta=0.2, sigma_t=1.0,
                  sigma_K=None,
@@ -131,6 +133,10 @@ class ReaerationScheme(Scheme):
             rho0) or 'fluid' (extrapolated from the fluids at each
             evaluation, Adami et al. 2012; no density history, so no
             ratchet: docs/scenes.md, Walls)
+        wall_relaxation : float or None
+            relaxation time (s) of the dynamic walls' density towards the
+            one extrapolated from the fluid (WallDensityRelaxation; not in
+            the paper); None: none, the paper's walls
         air_phase, oxygen, hydrodynamics : bool
             physics switches
         D_mol : float
@@ -174,6 +180,7 @@ class ReaerationScheme(Scheme):
         self.pressure_form = pressure_form
         self.water_continuity = water_continuity
         self.wall_pressure = wall_pressure
+        self.wall_relaxation = wall_relaxation
         self.air_phase = air_phase
         self.oxygen = oxygen
         self.hydrodynamics = hydrodynamics
@@ -257,6 +264,14 @@ class ReaerationScheme(Scheme):
         if self.wall_pressure not in WALL_PRESSURES:
             raise InputError('wall_pressure must be one of %s, got %r' % (
                 WALL_PRESSURES, self.wall_pressure))
+        if self.wall_relaxation is not None:
+            if not self.wall_relaxation > 0:
+                raise InputError('wall_relaxation must be > 0 (s), got %r'
+                                 % self.wall_relaxation)
+            if self.wall_pressure != 'dynamic':
+                raise InputError('wall_relaxation relaxes the continuity '
+                                 "density of wall_pressure 'dynamic'; walls "
+                                 'extrapolated from the fluid have none')
         if self.pressure_form not in PRESSURE_FORMS:
             raise InputError('pressure_form must be one of %s, got %r' % (
                 sorted(PRESSURE_FORMS), self.pressure_form))
@@ -303,6 +318,12 @@ class ReaerationScheme(Scheme):
                            "continuity density (the paper's), 'fluid' "
                            "extrapolated from the fluids (Adami et al. "
                            "2012).")
+        group.add_argument('--wall-relaxation', dest='wall_relaxation',
+                           type=float, default=None,
+                           help="Relax the dynamic walls' density towards "
+                           "the one extrapolated from the fluid over this "
+                           "time (s), bounding their ratchet (not in the "
+                           "paper; default: none).")
         add_bool_argument(group, 'air-phase', dest='air_phase', default=None,
                           help='Simulate the air phase.')
         add_bool_argument(group, 'oxygen', dest='oxygen', default=None,
@@ -331,7 +352,7 @@ class ReaerationScheme(Scheme):
         names = ['alpha', 'alpha_air', 'beta', 'xsph_eps', 'c0_water',
                  'c0_air', 'p_b',
                  'alpha_c', 'pressure_form', 'water_continuity',
-                 'wall_pressure', 'air_phase',
+                 'wall_pressure', 'wall_relaxation', 'air_phase',
                  'oxygen', 'hydrodynamics', 'turbulent_diffusion', 'D_mol',
                  'Cs', 'theta', 'sigma_K']
         data = dict((name, self._smart_getattr(options, name))
@@ -435,6 +456,14 @@ class ReaerationScheme(Scheme):
                 for name in solids:
                     pairwise.append(ContinuityEquation(
                         dest=name, sources=fluid_sources))
+                    if self.wall_relaxation is not None:
+                        pairwise.append(WallDensityRelaxation(
+                            dest=name, sources=fluid_sources,
+                            rho0=self.rho0_water, B=self.B,
+                            gamma=self.gamma_water,
+                            p_b=self.background_pressure,
+                            tau=self.wall_relaxation, gx=self.gx,
+                            gy=self.gy, gz=self.gz))
             pressure_gradient = PRESSURE_FORMS[self.pressure_form]
             for name in fluids:
                 pairwise.extend([
@@ -500,6 +529,8 @@ class ReaerationScheme(Scheme):
                 return []
             if self.wall_pressure == 'fluid':
                 return list(FLUID_WALL_PROPS)
+            if self.wall_relaxation is not None:
+                return list(WALL_PROPS) + ['p_fluid', 'wij']
             return list(WALL_PROPS)
         props = list(HYDRO_PROPS)
         if name in self.waters and self.oxygen:

@@ -477,6 +477,15 @@ class SpillwayScene(Application):
                         self._hydrostatic_density(np.asarray(y)),
                         self.scheme.rho0_water)
 
+    def _create_particles(self, particle_factory, *args, **kw):
+        super(SpillwayScene, self)._create_particles(particle_factory, *args,
+                                                     **kw)
+        if self.options.restart_file is not None:
+            # PySPH loads a restart file's arrays with the properties of the
+            # model that wrote it; an option that adds equations at the
+            # restart (--wall-relaxation) needs theirs too.
+            self.scheme.setup_properties(self.particles, clean=False)
+
     def create_particles(self):
         g, s, dp = self.geometry, self.scheme, self.dp
         hdx, layers = s.hdx, g.layers
@@ -668,7 +677,7 @@ class SpillwayScene(Application):
                  'gamma_air', 'c0_water', 'c_air', 'B', 'B_air',
                  'background_pressure', 'cohesion', 'alpha', 'alpha_air',
                  'beta', 'xsph_eps', 'pressure_form', 'water_continuity',
-                 'wall_pressure',
+                 'wall_pressure', 'wall_relaxation',
                  'air_phase', 'oxygen',
                  'hydrodynamics', 'D_mol', 'Cs', 'theta', 'sigma_t',
                  'schmidt_K',

@@ -23,7 +23,9 @@ from pysph.base.utils import get_particle_array
 from pysph.sph.equation import Group
 from pysph.tools.sph_evaluator import SPHEvaluator
 
-from sphreaer_pysph.boundaries import WallPressureFromFluid, WallTaitEOS
+from sphreaer_pysph.boundaries import (
+    WallDensityRelaxation, WallPressureFromFluid, WallTaitEOS,
+)
 from sphreaer_pysph.eos import TaitEOSBackground
 from sphreaer_pysph.momentum import (
     BodyForce, Cohesion, ContinuityEquation, MonaghanArtificialViscosity,
@@ -497,6 +499,60 @@ def test_wall_pressure_from_fluid(state):
     mean_p = ref_wall_from_fluid(st, 0.0, 0.0)[1]
     assert below.any()      # so that the next line cannot pass vacuously
     assert np.all(p[below] > mean_p[below])
+
+
+def test_wall_density_relaxation(state):
+    """WallDensityRelaxation: arho += (rho_f - rho_w)/tau, with rho_f the
+    density of eq. (10) at the pressure extrapolated from the fluids (the
+    reference of WallPressureFromFluid); a wall particle out of every
+    fluid's reach keeps its rate."""
+    gx, gy, tau = 0.3, -9.8, 2e-3
+    arrays = make_arrays(state)
+    wall = arrays['wall']
+    for prop in ('p_fluid', 'wij'):
+        wall.add_property(prop)
+    far = np.argmax(wall.x)
+    wall.x[far] = wall.x[far] + 1.0
+    # a ratcheted wall: densities above the fluids' by up to 5 %
+    rng = np.random.RandomState(7)
+    wall.rho[:] = RHO_W*(1.0 + 0.05*rng.rand(len(wall.x)))
+    wall.arho[:] = 0.25      # the continuity rate it is added to
+    st = {n: dict(d) for n, d in state.items()}
+    st['wall']['x'] = get(wall, 'x')
+    rho_w = get(wall, 'rho').copy()
+    evaluate(arrays, [Group(equations=[WallDensityRelaxation(
+        'wall', list(FLUIDS), rho0=RHO_W, B=B, gamma=GAMMA_W, p_b=P_B,
+        tau=tau, gx=gx, gy=gy)], real=False)])
+    rho_f, p_f, _, wsum = ref_wall_from_fluid(st, gx, gy)
+    near = wsum > 0
+    assert not near[far] and np.sum(near) > len(near)//2
+    expected = np.where(near, 0.25 + (rho_f - rho_w)/tau, 0.25)
+    assert_close(get(wall, 'arho'), expected, 'wall arho')
+    # it pulls every ratcheted wall particle down towards the fluid
+    assert np.all(get(wall, 'arho')[near] < 0.25)
+    # and leaves the wall's own density and pressure to the EOS
+    assert_close(get(wall, 'rho'), rho_w, 'wall rho')
+
+
+def test_wall_relaxation_options():
+    """--wall-relaxation builds WallDensityRelaxation for each dynamic wall
+    and gives the walls its two properties; bad values are refused."""
+    from sphreaer_pysph.errors import InputError
+    scheme = ReaerationScheme('water', 'air', ['wall'], dim=2, dp=DP,
+                              wall_relaxation=0.01)
+    names = [type(eq).__name__ for g in scheme.get_equations()
+             for eq in g.equations if eq.dest == 'wall']
+    assert 'WallDensityRelaxation' in names
+    assert {'p_fluid', 'wij'} <= set(scheme.required_properties('wall'))
+    plain = ReaerationScheme('water', 'air', ['wall'], dim=2, dp=DP)
+    assert 'p_fluid' not in plain.required_properties('wall')
+    assert 'WallDensityRelaxation' not in [
+        type(eq).__name__ for g in plain.get_equations()
+        for eq in g.equations]
+    for bad in (dict(wall_relaxation=0.0), dict(wall_relaxation=-1.0),
+                dict(wall_relaxation=0.01, wall_pressure='fluid')):
+        with pytest.raises(InputError, match='wall_relaxation'):
+            ReaerationScheme('water', 'air', ['wall'], dim=2, dp=DP, **bad)
 
 
 def test_continuity_viscosity_xsph_timestep(state):

@@ -97,6 +97,8 @@ def test_record_command_reproduces_its_parameters(path):
     # and --warm-start-film: the skimming layer
     assert now['warm_start_film'] == rec['parameters'].get(
         'warm_start_film', 'skimming')
+    # and --wall-relaxation (stop 15): none, the paper's walls
+    assert now['wall_relaxation'] == rec['parameters'].get('wall_relaxation')
     for key in ('dp', 'c0_water', 'c_air', 'background_pressure', 'alpha',
                 'theta', 'water_continuity', 'pressure_form', 'q',
                 'air_band', 'warm_start', 'Cs', 'Cu', 'schmidt_K'):
