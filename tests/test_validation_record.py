@@ -49,9 +49,12 @@ def test_record_is_consistent(path):
     assert rec['steps'] > 0 and rec['wall_time'] > 0
 
 
-#: every committed record, of both scenes
-ALL_RECORDS = sorted(glob.glob(os.path.join(HERE, '..', 'docs', 'validation',
-                                            '**', '*.json'), recursive=True))
+#: every committed record, of both scenes (not the budgets of the parked
+#: runs under docs/validation/resume/: resume points, not records)
+ALL_RECORDS = sorted(
+    p for p in glob.glob(os.path.join(HERE, '..', 'docs', 'validation',
+                                      '**', '*.json'), recursive=True)
+    if os.sep + 'resume' + os.sep not in p)
 
 
 @pytest.mark.parametrize('path', ALL_RECORDS, ids=os.path.basename)
