@@ -25,7 +25,7 @@ if [ "${1:-}" = "--unpark" ]; then
 fi
 RUN_DIR=${1%/}; NAME=$2
 DEST="$ROOT/docs/validation/resume/$NAME"
-files=$(ls "$RUN_DIR"/*.hdf5 | sort -V)  # -V: the iteration counts in the names have no padding
+files=$(ls "$RUN_DIR"/*.hdf5 | sort -V)  # -V: PySPH pads the iteration count to 5 digits only
 first=$(echo "$files" | head -1)
 last=$(echo "$files" | tail -1)
 rm -rf "$DEST"; mkdir -p "$DEST"
