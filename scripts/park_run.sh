@@ -9,22 +9,25 @@
 # output file (t = 0: the particle counts of results.json), the last one,
 # and flow_budget.json (the budgets' history and the segments' commands),
 # with the run's command file (RUN_DIR.cmd or RUN_DIR.sh, when there is one).
-# They go to docs/validation/resume/NAME/ (about 2 MB at dp = 0.008).
+# They go to docs/validation/resume/NAME/ (about 2 MB at dp = 0.008; the
+# environment variable PARK_DIR names another folder for docs/validation/resume,
+# as tests/test_park_run.py does).
 # Output files in between are not kept: the averaging window of a record
 # must lie after the last parked output (the runs parked so far average
 # over their last 0.8 s).
 set -euo pipefail
 ROOT="$(cd "$(dirname "$0")/.." && pwd)"
+PARK_DIR=${PARK_DIR:-$ROOT/docs/validation/resume}
 if [ "${1:-}" = "--unpark" ]; then
     NAME=$2; RUN_DIR=$3
     mkdir -p "$RUN_DIR"
-    cp "$ROOT/docs/validation/resume/$NAME/"*.hdf5 \
-       "$ROOT/docs/validation/resume/$NAME/flow_budget.json" "$RUN_DIR/"
+    cp "$PARK_DIR/$NAME/"*.hdf5 \
+       "$PARK_DIR/$NAME/flow_budget.json" "$RUN_DIR/"
     echo "unparked $NAME into $RUN_DIR: $(ls "$RUN_DIR" | tr '\n' ' ')"
     exit 0
 fi
 RUN_DIR=${1%/}; NAME=$2
-DEST="$ROOT/docs/validation/resume/$NAME"
+DEST="$PARK_DIR/$NAME"
 files=$(ls "$RUN_DIR"/*.hdf5 | sort -V)  # -V: PySPH pads the iteration count to 5 digits only
 first=$(echo "$files" | head -1)
 last=$(echo "$files" | tail -1)
