@@ -354,13 +354,24 @@ def test_chanson_overfall_record_reaches_q():
 #: (``--theta``, 4 significant digits) and the 5 s record's command
 #: otherwise. Its DO at points 2-6 are predictions; its r'' tests the
 #: fit's log-linear law.
-THETA_FITTED_ON = 'cheng_dp008_viscous_film_dynamic_walls_5s.json'
-THETA_CHECK = 'cheng_dp008_viscous_film_dynamic_walls_5s_theta_fit.json'
+#:
+#: The same protocol on the q = 0.168 reading (item 11 of
+#: docs/validation.md), written in stop 17 after the 2 s record of item 9
+#: was committed and before the check run was started: theta fitted on
+#: that record's r'' (1.188 -> 0.6691), the check from t = 0 with the 2 s
+#: record's command otherwise.
+#: fitted-on record -> check record
+THETA_PAIRS = {
+    'cheng_dp008_viscous_film_dynamic_walls_5s.json':
+        'cheng_dp008_viscous_film_dynamic_walls_5s_theta_fit.json',
+    'cheng_dp008_q0168_viscous_film_dynamic_walls_2s.json':
+        'cheng_dp008_q0168_viscous_film_dynamic_walls_2s_theta_fit.json',
+}
 
 
-def _theta_records():
+def _theta_records(fitted_on):
     recs = []
-    for name in (THETA_FITTED_ON, THETA_CHECK):
+    for name in (fitted_on, THETA_PAIRS[fitted_on]):
         path = os.path.join(HERE, '..', 'docs', 'validation', name)
         if not os.path.exists(path):
             pytest.skip('%s is not committed (the run has not finished)'
@@ -370,22 +381,27 @@ def _theta_records():
     return recs
 
 
-def test_theta_check_runs_the_fitted_theta():
-    """The check record's theta is the one fitted on the 5 s record's r'',
-    and every other model parameter is that record's."""
-    fitted_on, check = _theta_records()
-    p0, p1 = fitted_on['parameters'], check['parameters']
-    theta_fit = probes.fit_theta(p0['theta'], fitted_on['r_double_prime'])
+@pytest.mark.parametrize('fitted_on', sorted(THETA_PAIRS))
+def test_theta_check_runs_the_fitted_theta(fitted_on):
+    """The check record's theta is the one fitted on its pair's r'', and
+    every other model parameter is that record's."""
+    fitted, check = _theta_records(fitted_on)
+    p0, p1 = fitted['parameters'], check['parameters']
+    theta_fit = probes.fit_theta(p0['theta'], fitted['r_double_prime'])
     assert p1['theta'] == pytest.approx(theta_fit, rel=1e-3)
     for key in set(p0) - {'theta', 'openmp', 'output_interval'}:
         assert p1.get(key) == p0[key], key
+    assert check['t_end'] == pytest.approx(fitted['t_end'])
+    assert check['averaging']['t_from'] == pytest.approx(
+        fitted['averaging']['t_from'])
 
 
-def test_theta_check_meets_issue4_bounds():
+@pytest.mark.parametrize('fitted_on', sorted(THETA_PAIRS))
+def test_theta_check_meets_issue4_bounds(fitted_on):
     """Issue 4's goal on the check run (at dp = 0.008 here, not yet the
     paper's 0.004): Table 4 mean |error| at most 8.8 %, every point
     within 15 %, r'' within 6 % of Table 5's 1.78."""
-    _, check = _theta_records()
+    _, check = _theta_records(fitted_on)
     assert check['table4']['mean_abs'] <= 0.088
     assert check['table4']['worst_abs'] <= 0.15
     assert abs(check['r_double_prime_error']) <= 0.06
