@@ -91,9 +91,12 @@ class ChengScene(SpillwayScene):
         ax.axhline(self.Cu, color='grey', lw=0.5)
         ax.set_xlabel('monitoring point')
         ax.set_ylabel('DO (mg/L)')
-        ax.set_title('Cheng spillway, dp = %g m, t = %.2f-%.2f s' % (
-            self.dp, results['averaging']['t_from'],
-            results['averaging']['t_to']))
+        # q and theta in the title: the records compare readings of both
+        ax.set_title('Cheng spillway, dp = %g m, q = %g m$^2$/s, '
+                     r'$\theta$ = %.4g, t = %.2f-%.2f s' % (
+                         self.dp, self.q, self.scheme.theta,
+                         results['averaging']['t_from'],
+                         results['averaging']['t_to']), fontsize=10)
         ax.legend()
         fig.tight_layout()
         fig.savefig(os.path.join(self.output_dir, 'do_profile.png'), dpi=120)
