@@ -1,2 +1,0 @@
-# item 9 of docs/validation.md (pre-registered): q read as 0.168 m2/s
-cd /work/main && OMP_NUM_THREADS=2 OMP_WAIT_POLICY=passive .venv/bin/sphreaer run cheng_spillway --dp 0.008 --q 0.168 --tank-depth 0.3 --air-band 0.15 --tf 2.0 --output-interval 0.02 --average-from 1.6 --sigma-K 500 --warm-start-film viscous --wall-pressure dynamic --openmp --continue -d /work/runs/cheng_dp008_q0168 >> /work/runs/cheng_dp008_q0168.log 2>&1
