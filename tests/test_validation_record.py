@@ -208,8 +208,9 @@ def _preregistered_record(name):
     'over 1.6-2.0 s; docs/validation.md, item 7)',
     'cheng_dp008_q0168_viscous_film_dynamic_walls_2s.json': 'measured '
     'over 1.6-2.0 s: crest +0.6 %, outflow -8.9 % of q; the domain stored '
-    '6.2 kg/m more water (the chute 3.6 of it) as its film slowed from 2.00 m/s (1.2 s) to 1.86 '
-    'm/s (2.0 s), after an outflow of 0.98-1.03 q over 0.8-1.2 s '
+    '6.2 kg/m more water (the chute 3.6 of it) as its film slowed from '
+    '2.00 m/s (1.2 s) to 1.86 m/s (2.0 s), after an outflow of 0.98-1.03 q '
+    'over 0.8-1.2 s '
     '(docs/validation.md, item 9)'}))
 def test_preregistered_record_reaches_q(name):
     """Averaged over the record's window (the last 20 % of the run): the
