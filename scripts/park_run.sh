@@ -13,8 +13,7 @@
 # environment variable PARK_DIR names another folder for docs/validation/resume,
 # as tests/test_park_run.py does).
 # Output files in between are not kept: the averaging window of a record
-# must lie after the last parked output (the runs parked so far average
-# over their last 0.8 s).
+# must lie after the last parked output.
 set -euo pipefail
 ROOT="$(cd "$(dirname "$0")/.." && pwd)"
 PARK_DIR=${PARK_DIR:-$ROOT/docs/validation/resume}

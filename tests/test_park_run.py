@@ -8,7 +8,7 @@ import pytest
 
 SCRIPT = os.path.join(os.path.dirname(__file__), '..', 'scripts',
                       'park_run.sh')
-OUTPUTS = ['cheng_spillway_0.hdf5', 'cheng_spillway_99655.hdf5',
+OUTPUTS = ['cheng_spillway_00000.hdf5', 'cheng_spillway_99655.hdf5',
            'cheng_spillway_313723.hdf5', 'cheng_spillway_100000.hdf5']
 
 
@@ -35,7 +35,7 @@ def test_park_keeps_first_and_last_output_by_iteration(run_dir, tmp_path):
     park = tmp_path / 'resume'
     _park(run_dir, 'cheng_x', park_dir=park)
     assert sorted(os.listdir(park / 'cheng_x')) == [
-        'cheng_spillway_0.hdf5', 'cheng_spillway_313723.hdf5',
+        'cheng_spillway_00000.hdf5', 'cheng_spillway_313723.hdf5',
         'cheng_x.cmd', 'flow_budget.json']
 
 
@@ -45,7 +45,7 @@ def test_unpark_restores_the_resume_point(run_dir, tmp_path):
     back = tmp_path / 'fresh' / 'cheng_x'
     _park('--unpark', 'cheng_x', back, park_dir=park)
     assert sorted(os.listdir(back)) == [
-        'cheng_spillway_0.hdf5', 'cheng_spillway_313723.hdf5',
+        'cheng_spillway_00000.hdf5', 'cheng_spillway_313723.hdf5',
         'flow_budget.json']
     assert (back / 'cheng_spillway_313723.hdf5').read_text() == \
         'cheng_spillway_313723.hdf5'
