@@ -10,8 +10,9 @@ crest, saturation 10.48 mg/L. The experiment's DO at points 2..7 and r'' at
 the toe are Table 4 and Table 5.
 
 The geometry is :class:`sphreaer_pysph.geometry.ChengSpillway`
-(docs/geometry.md), the flow domain :class:`sphreaer_pysph.spillway.SpillwayScene`
-(docs/scenes.md), the monitoring points the data file
+(docs/geometry.md), the flow domain
+:class:`sphreaer_pysph.spillway.SpillwayScene` (docs/scenes.md), the
+monitoring points the data file
 ``sphreaer_pysph/data/cheng_points.json``. Writes results.json
 (docs/results.md), do_profile.png and snapshot.png in the output folder.
 """

@@ -632,7 +632,8 @@ class ChansonChute(SpillwayGeometry):
         P = []
         if self.back_wall:
             P.append((self.x_start, self.y_top))
-        P += [(self.x_start, self.reservoir_floor), (0.0, self.reservoir_floor)]
+        P += [(self.x_start, self.reservoir_floor),
+              (0.0, self.reservoir_floor)]
         P += [tuple(p) for p in _arc(r, zc - r, r, math.pi, 0.5*math.pi, ds)]
         x0 = self.weir_length
         P.append((x0, zc))
@@ -686,7 +687,8 @@ class ChengSpillway(SpillwayGeometry):
 
     wes_coefficient = 0.0304     # Table 2, x and y in cm
     wes_exponent = 1.85          # Table 2
-    design_slope = 4.0/3.0       # Table 2: 1:0.75 (0.75 horizontal : 1 vertical)
+    # Table 2: 1:0.75 (0.75 horizontal : 1 vertical)
+    design_slope = 4.0/3.0
     table_T = (0.4145, 0.2987)   # Table 2 (m), from the crest, y downward
     table_step = (0.033, 0.025)  # Table 2 (m): h_s x l_s
     table_H0 = 1.06              # Table 2 (m), not used (docs/geometry.md)

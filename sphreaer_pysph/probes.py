@@ -148,7 +148,7 @@ def masked_mean(values, mask, axis=0):
     return mean, n/float(mask.shape[axis])
 
 
-# -- DO numbers of Table 5 and their 20 C equivalents --------------------------
+# -- DO numbers of Table 5 and their 20 C equivalents ----------------------
 def deficit_ratio(Cs, Cu, Cd):
     """r'' = (Cs - Cu)/(Cs - Cd) of Table 5 (Cd: DO at the toe)."""
     return (Cs - Cu)/(Cs - Cd)
@@ -221,7 +221,7 @@ def table4_errors(do_points_2_to_7, reference=TABLE4_EXPERIMENT):
                 worst_abs=float(np.max(np.abs(rel))))
 
 
-# -- velocity profiles and the inception of aeration ---------------------------
+# -- velocity profiles and the inception of aeration -----------------------
 def clear_water_depth(y, air_fraction):
     """Y90 (the first y where the air fraction reaches 0.9) and the
     equivalent clear-water depth d = integral_0^Y90 (1 - C) dy (Chanson)."""

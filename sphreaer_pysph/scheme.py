@@ -9,7 +9,8 @@ from .eos import TaitEOSBackground
 from .inflow import BufferStep
 from .integrator import FluidDOStep, FluidStep, FrozenDOStep, VerletIntegrator
 from .momentum import (BodyForce, Cohesion, ContinuityEquation,
-                       MonaghanArtificialViscosity, PressureGradientSinglePhase,
+                       MonaghanArtificialViscosity,
+                       PressureGradientSinglePhase,
                        PressureGradientTwoPhase, XSPHCorrection)
 from .oxygen import (DOAdvection, DODiffusion, FluidNeighbourCount,
                      InterfacialSource)
@@ -125,8 +126,9 @@ class ReaerationScheme(Scheme):
             'all' the water's density follows the air's velocity, which
             couples the phases at the speed c_w sqrt(rho_w/rho_a) (= 30
             c_w): a softer air than the paper's (c_air = 13.5 c_w) is then
-            unstable at its own CFL step (docs/theory.md, reading 19). 'water-walls' removes that
-            coupling so that the air's sound speed can be lowered.
+            unstable at its own CFL step (docs/theory.md, reading 19).
+            'water-walls' removes that coupling so that the air's sound
+            speed can be lowered.
         wall_pressure : str
             the walls' pressure: 'dynamic' (the paper's dynamic boundary
             particles: continuity density, water's EOS, kept at or above

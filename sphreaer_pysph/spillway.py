@@ -669,7 +669,7 @@ class SpillwayScene(Application):
             wall.rho0[:] = wall.rho
         return [guard, self.flow, self.record]
 
-    # -- results ----------------------------------------------------------------
+    # -- results ------------------------------------------------------------
     def parameters(self):
         """Everything that defines the run, for results.json."""
         s = self.scheme
@@ -699,7 +699,7 @@ class SpillwayScene(Application):
                      getattr(self.options, 'with_openmp', False)))
         return p
 
-    # -- post-processing --------------------------------------------------------
+    # -- post-processing ----------------------------------------------------
     def post_process(self, info_fname):
         """results.json and the plots of the run in its output folder, from
         its output files and ``flow_budget.json`` (docs/results.md)."""

@@ -32,9 +32,9 @@ The levers, each against that baseline:
 * the time step: CFL 0.2 (eq. 23) against 0.3 (the stability margins of
   docs/stability.md);
 * the artificial viscosity: alpha = 0.1 against 0.01, the two ends of the
-  paper's range (docs/validation.md). The integrator itself is not a lever: the one-
-  evaluation kick-drift-kick went unstable (docs/theory.md 14), so only the
-  two-level Verlet remains.
+  paper's range (docs/validation.md). The integrator itself is not a
+  lever: the one-evaluation kick-drift-kick went unstable (docs/theory.md
+  14), so only the two-level Verlet remains.
 
 The sigma of eq. (20) is Banerjee's Schmidt number (``--sigma-K 500``) in
 every case, and theta the paper's 0.2: the study prices the levers, it

@@ -49,7 +49,8 @@ class DamBreakDO(DamBreak):
         particles = super().create_particles()
         water = particles[0]
         rng = np.random.default_rng(42)
-        water.C[:] = rng.uniform(self.C_min, self.C_max, water.get_number_of_particles())
+        water.C[:] = rng.uniform(self.C_min, self.C_max,
+                                 water.get_number_of_particles())
         return particles
 
 
@@ -79,7 +80,8 @@ class FrozenInterface(Application):
 
 
 class DamBreakDOBudget(DamBreakDO):
-    """The DO dam break counting the source's oxygen (budget.SourceIntegral)."""
+    """The DO dam break counting the source's oxygen
+    (budget.SourceIntegral)."""
 
     def create_tools(self):
         from sphreaer_pysph.budget import SourceIntegral

@@ -18,8 +18,8 @@ def test_channel_discharge(tmp_path):
     first = load(files[0])['arrays']['water']
     last = load(files[-1])['arrays']['water']
     stored = np.sum(last.m) - np.sum(first.m)
-    assert stored == pytest.approx(flow.mass_in['water'] - flow.mass_out['water'],
-                                   abs=1e-9)
+    assert stored == pytest.approx(
+        flow.mass_in['water'] - flow.mass_out['water'], abs=1e-9)
     q = app.U*app.H
     q_in, q_out = flow.discharge(1.0)
     assert q_in == pytest.approx(q, rel=0.02)
