@@ -74,11 +74,13 @@ class BlowUpGuard(Tool):
 
     def find_problem(self, solver):
         """A description of what went wrong, or None."""
-        dt = solver.dt
-        if not np.isfinite(dt) or dt <= self.dt_collapse*self.dt0:
+        dt = chosen_time_step(solver)
+        if dt is not None and (not np.isfinite(dt) or
+                               dt <= self.dt_collapse*self.dt0):
             return ('the time step collapsed to %g (at rest %g): the '
-                    'accelerations or sound speeds have grown without bound'
-                    % (dt, self.dt0))
+                    'accelerations or sound speeds have grown without '
+                    'bound; %s' % (dt, self.dt0,
+                                   time_step_limiter(solver.particles)))
         for pa in solver.particles:
             n = pa.get_number_of_particles(real=True)
             if n == 0:
@@ -116,3 +118,55 @@ class BlowUpGuard(Tool):
             'numerical blow-up at t = %g s, step %d: %s. The state at this '
             'step is in the last output file of %s.' % (
                 solver.t, solver.count, cause, solver.output_directory))
+
+
+def chosen_time_step(solver):
+    """The time step the adaptive criteria chose for the coming step, or
+    None where it cannot be told.
+
+    PySPH shortens a step to land on an output time and keeps the chosen
+    one in ``Solver._prev_dt`` for the step after (``_dump_output_if_needed``;
+    a time just shy of an output time gives a step of a few ns, which is not
+    a collapse: a 5 s Cheng run was stopped so at 2.12 s). It also shortens
+    the last step to land on ``tf`` and keeps nothing. PySPH has no public
+    way to tell either case, hence the private attributes.
+    """
+    prev = getattr(solver, '_prev_dt', None)
+    if prev is not None:
+        return prev
+    eps = max(getattr(solver, '_epsilon', 0.0), 1e-12*abs(solver.tf))
+    if solver.t + solver.dt >= solver.tf - eps:
+        return None
+    return solver.dt
+
+
+def time_step_limiter(particles):
+    """Where the time step is set: the particle with the smallest of eq.
+    (21)'s h/c_max and eq. (22)'s sqrt(h/|f|) (timestep.TimeStepCriteria
+    stores c + max|mu| in ``dt_cfl`` and |f|^2 in ``dt_force``)."""
+    best = None
+    for pa in particles:
+        if pa.get_number_of_particles(real=True) == 0 or not (
+                'dt_cfl' in pa.properties and 'dt_force' in pa.properties):
+            continue
+        if pa.gpu is not None:
+            pa.gpu.pull('dt_cfl', 'dt_force', 'h', 'x', 'y')
+        h = pa.get('h', only_real_particles=True)
+        speed = pa.get('dt_cfl', only_real_particles=True)
+        force = np.sqrt(np.abs(pa.get('dt_force', only_real_particles=True)))
+        with np.errstate(divide='ignore', invalid='ignore'):
+            # A criterion of 0 limits nothing (inf); a NaN one is the worst.
+            limits = ((np.nan_to_num(h/speed, nan=-1.0), 'c + max|mu_ij|',
+                       speed, 'm/s'),
+                      (np.nan_to_num(np.sqrt(h/force), nan=-1.0), '|f|',
+                       force, 'm/s^2'))
+        for dts, what, values, unit in limits:
+            i = int(np.argmin(dts))
+            if best is None or dts[i] < best[0]:
+                best = (dts[i], pa.name, i, pa.x[i], pa.y[i], what,
+                        values[i], unit)
+    if best is None:
+        return 'no array stores the time-step criteria'
+    _, name, i, x, y, what, value, unit = best
+    return ('the step is set by particle %d of array %r at (x, y) = '
+            '(%g, %g), %s = %g %s' % (i, name, x, y, what, value, unit))

@@ -27,5 +27,24 @@ class BrokenTank(HydrostaticTank):
         return particles
 
 
+class LandingTank(HydrostaticTank):
+    """The hydrostatic tank, sound, with one output time ``--output-at``:
+    a time just past a step's end makes PySPH take a step of a few
+    picoseconds to land on it, which is not a collapse of the time step."""
+
+    def add_user_options(self, group):
+        super().add_user_options(group)
+        group.add_argument('--output-at', dest='output_at', type=float,
+                           default=None)
+
+    def configure_scheme(self):
+        self.scheme.configure(dp=self.dp)
+        kw = {}
+        if self.options.output_at is not None:
+            kw['output_at_times'] = [self.options.output_at]
+        self.scheme.configure_solver(tf=self.options.tf_tank, pfreq=10**6,
+                                     **kw)
+
+
 if __name__ == '__main__':
     BrokenTank().run()

@@ -7,7 +7,7 @@ import sys
 import pytest
 from pysph.solver.utils import get_files, load
 
-from guard_apps import BrokenTank
+from guard_apps import BrokenTank, LandingTank
 from sphreaer_pysph.guard import NumericalBlowUp
 
 HERE = os.path.dirname(__file__)
@@ -16,7 +16,8 @@ HERE = os.path.dirname(__file__)
 @pytest.mark.parametrize('spoil, words', [
     ('nan', ['non-finite', "'water'"]),
     ('far', ['far outside the domain', "'water'"]),
-    ('fast', ['time step collapsed']),
+    ('fast', ['time step collapsed', 'the step is set by particle',
+              "of array 'water'"]),
 ])
 def test_guard_names_the_cause(tmp_path, spoil, words):
     app = BrokenTank(fname='broken')
@@ -39,3 +40,41 @@ def test_blow_up_exits_non_zero_without_segfault(tmp_path):
     proc = subprocess.run(cmd, capture_output=True, text=True, cwd=HERE)
     assert proc.returncode == 1, proc.returncode  # not -11 (SIGSEGV)
     assert 'NumericalBlowUp: numerical blow-up at t =' in proc.stderr
+
+
+def test_landing_on_an_output_time_is_not_a_collapse(tmp_path):
+    """PySPH shortens a step to land on an output time; when the time is
+    just shy of it, the step is a few ps long (a 5 s Cheng run was stopped
+    at 2.12 s by this). The guard judges the step the criteria chose."""
+    first = tmp_path/'first'
+    LandingTank(fname='tank').run(['-d', str(first), '-q', '--dp', '0.01',
+                                   '--tf-tank', '1', '--max-steps', '20',
+                                   '--pfreq', '1'])
+    t15 = float(load(get_files(str(first))[15])['solver_data']['t'])
+    # The same run, now with an output time 3 ps after step 15's end.
+    second = tmp_path/'second'
+    LandingTank(fname='tank').run(['-d', str(second), '-q', '--dp', '0.01',
+                                   '--tf-tank', '1', '--max-steps', '20',
+                                   '--output-at', repr(t15 + 3e-12)])
+    times = [float(load(f)['solver_data']['t'])
+             for f in get_files(str(second))]
+    assert any(abs(t - (t15 + 3e-12)) < 1e-15 for t in times), times
+    assert int(load(get_files(str(second))[-1])['solver_data']['count']) \
+        == 20   # not stopped by the guard
+
+
+def test_collapse_message_names_the_limiting_particle():
+    import numpy as np
+    from pysph.base.utils import get_particle_array
+    from sphreaer_pysph.guard import time_step_limiter
+    pa = get_particle_array(name='water', x=[0.0, 1.0, 2.0], h=0.01,
+                            dt_cfl=[10.0, 10.0, 10.0],
+                            dt_force=[1.0, 1.0e12, 1.0])
+    # sqrt(h/|f|) = sqrt(0.01/1e6) = 1e-4 < h/c = 1e-3: particle 1's force.
+    assert 'particle 1 of array \'water\'' in time_step_limiter([pa])
+    assert '|f| = 1e+06' in time_step_limiter([pa])
+    pa.dt_cfl[2] = np.nan
+    assert 'particle 2 ' in time_step_limiter([pa])
+    wall = get_particle_array(name='wall', x=[0.0])
+    assert time_step_limiter([wall]) == \
+        'no array stores the time-step criteria'
