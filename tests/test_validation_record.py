@@ -148,7 +148,9 @@ def test_steady_record_discharge_over_the_crest():
 #:   0.14 m, in agreement with the experimental data"; q = 0.0168 gives
 #:   0.031 m), from the viscous film at the paper's walls, with the deeper
 #:   tank and air duct that flow needs; written on 2026-12-13 (stop 15)
-#:   before the run started (the command: docs/validation.md, item 9).
+#:   before the run started (the command: docs/validation.md, item 9);
+#:   ``*_3s``: that run continued to 3.0 s (item 12), written on
+#:   2026-12-17 (stop 18) before the continuation started.
 #:
 #: The bounds are those of the crest check above, the outflow's of the
 #: Chanson checks, and the order of Table 4's experiment.
@@ -169,6 +171,8 @@ PREREGISTERED = {
         dict(_VISCOUS, wall_pressure='dynamic'), 5.0, 4.2),
     'cheng_dp008_q0168_viscous_film_dynamic_walls_2s.json': (
         dict(_VISCOUS, wall_pressure='dynamic', q=0.168), 2.0, 1.6),
+    'cheng_dp008_q0168_viscous_film_dynamic_walls_3s.json': (
+        dict(_VISCOUS, wall_pressure='dynamic', q=0.168), 3.0, 2.6),
 }
 
 
