@@ -6,8 +6,11 @@
 One line per output file (every N-th): time; the chute's wall particles'
 density (median, 99th percentile, maximum, and how many are above 1,010
 kg/m^3: the dynamic walls' density ratchet of docs/scenes.md, Walls); the
-water's mass on the chute and its mean speed; and the outflow against q
-over the windows between the printed files, from ``flow_budget.json``.
+water's mass on the chute and its mean speed; the outflow against q
+over the windows between the printed files, from ``flow_budget.json``;
+and the discharge over the crest against q, averaged over every output in
+that window (``probes.section_discharge`` at x = --crest-x with the
+scene's width 4 dp, as results.json's ``crest``).
 Written to see whether the chute's walls ratchet up as the viscous-film
 Cheng flow stalls (docs/validation.md, item 8).
 """
@@ -19,8 +22,10 @@ import os
 import numpy as np
 from pysph.solver.utils import get_files, load
 
+from sphreaer_pysph.probes import section_discharge
 
-def chute_state(fname, x_from, x_to):
+
+def chute_state(fname, x_from, x_to, crest_x=0.0, dp=0.008):
     data = load(fname)
     arrays = data['arrays']
     t = data['solver_data']['t']
@@ -44,7 +49,8 @@ def chute_state(fname, x_from, x_to):
                 water_mass=float(m[w].sum()),
                 water_speed=float(speed.mean()) if speed.size else 0.0,
                 water_p=float(np.median(wp[w])) if w.any() else 0.0,
-                air_p=float(np.median(ap[a])) if a.any() else 0.0)
+                air_p=float(np.median(ap[a])) if a.any() else 0.0,
+                crest=section_discharge(arrays, crest_x, 4*dp))
 
 
 def outflow_between(budget, q, t0, t1):
@@ -83,8 +89,11 @@ def main(argv=None):
     parser.add_argument('--x-to', type=float, default=1.38)
     parser.add_argument('--q', type=float, default=0.0168,
                         help="the scene's discharge (m^2/s; Cheng's)")
+    parser.add_argument('--dp', type=float, default=0.008)
+    parser.add_argument('--crest-x', type=float, default=0.0,
+                        help="the crest's section (m; Cheng's is x = 0)")
     args = parser.parse_args(argv)
-    files = run_files(args.run_dir)[::args.every]
+    files = run_files(args.run_dir)
     budget, q = [], args.q
     path = os.path.join(args.run_dir, 'flow_budget.json')
     if os.path.exists(path):
@@ -92,18 +101,27 @@ def main(argv=None):
             budget = json.load(f).get('history', [])
     print('t_s wall_rho_median wall_rho_p99 wall_rho_max walls_above_1010 '
           'chute_water_kg_per_m chute_water_speed_m_per_s '
-          'water_p_median_Pa air_p_median_Pa outflow_over_q')
-    last_t = None
-    for fname in files:
-        s = chute_state(fname, args.x_from, args.x_to)
+          'water_p_median_Pa air_p_median_Pa outflow_over_q crest_over_q')
+    last_t, crest = None, []
+    for i, fname in enumerate(files):
+        if i % args.every and i != len(files) - 1:
+            # between printed files only the crest's discharge is read
+            crest.append(section_discharge(load(fname)['arrays'],
+                                           args.crest_x, 4*args.dp))
+            continue
+        s = chute_state(fname, args.x_from, args.x_to, args.crest_x,
+                        args.dp)
+        crest.append(s['crest'])
         out = (outflow_between(budget, q, last_t, s['t'])
                if q and last_t is not None else None)
-        print('%.3f %.1f %.1f %.1f %d %.2f %.3f %.0f %.0f %s' % (
+        qc = np.mean(crest[1:])/q if last_t is not None else None
+        print('%.3f %.1f %.1f %.1f %d %.2f %.3f %.0f %.0f %s %s' % (
             s['t'], s['wall_median'], s['wall_p99'], s['wall_max'],
             s['wall_above_1010'], s['water_mass'], s['water_speed'],
             s['water_p'], s['air_p'],
-            '-' if out is None else '%.2f' % out))
-        last_t = s['t']
+            '-' if out is None else '%.2f' % out,
+            '-' if qc is None else '%.2f' % qc))
+        last_t, crest = s['t'], [s['crest']]
 
 
 if __name__ == '__main__':
