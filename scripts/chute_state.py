@@ -1,9 +1,9 @@
 """The state of a spillway run's chute over time, from its output files.
 
-    python scripts/chute_state.py RUN_DIR [--every N] [--x-from 0.45]
-        [--x-to 1.38]
+    python scripts/chute_state.py RUN_DIR [--every N | --times T ...]
+        [--x-from 0.45] [--x-to 1.38]
 
-One line per output file (every N-th): time; the chute's wall particles'
+One line per output file (every N-th, or those at the times T): time; the chute's wall particles'
 density (median, 99th percentile, maximum, and how many are above 1,010
 kg/m^3: the dynamic walls' density ratchet of docs/scenes.md, Walls); the
 water's mass on the chute and its mean speed; the outflow against q
@@ -85,6 +85,9 @@ def main(argv=None):
     parser = argparse.ArgumentParser(description=__doc__.split('\n')[0])
     parser.add_argument('run_dir')
     parser.add_argument('--every', type=int, default=10)
+    parser.add_argument('--times', type=float, nargs='+', default=None,
+                        help='print the outputs at these times (s) only, '
+                        'as window edges')
     parser.add_argument('--x-from', type=float, default=0.45)
     parser.add_argument('--x-to', type=float, default=1.38)
     parser.add_argument('--q', type=float, default=0.0168,
@@ -104,7 +107,12 @@ def main(argv=None):
           'water_p_median_Pa air_p_median_Pa outflow_over_q crest_over_q')
     last_t, crest = None, []
     for i, fname in enumerate(files):
-        if i % args.every and i != len(files) - 1:
+        if args.times is not None:
+            t = load(fname)['solver_data']['t']
+            printed = any(abs(t - T) < 1e-6 for T in args.times)
+        else:
+            printed = not i % args.every or i == len(files) - 1
+        if not printed:
             # between printed files only the crest's discharge is read
             crest.append(section_discharge(load(fname)['arrays'],
                                            args.crest_x, 4*args.dp))
