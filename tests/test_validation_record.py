@@ -150,7 +150,12 @@ def test_steady_record_discharge_over_the_crest():
 #:   tank and air duct that flow needs; written on 2026-12-13 (stop 15)
 #:   before the run started (the command: docs/validation.md, item 9);
 #:   ``*_3s``: that run continued to 3.0 s (item 12), written on
-#:   2026-12-17 (stop 18) before the continuation started.
+#:   2026-12-17 (stop 18) before the continuation started;
+#: * ``*_relaxed_walls_5s``: item 10's run, the paper's walls with their
+#:   density relaxed to the fluid's (``--wall-relaxation 0.005``) from t =
+#:   0; item 10's own hypothesis is about the outflow from 2.4 s on
+#:   (docs/validation.md), these generic checks were added on 2026-12-18
+#:   (stop 19) with the run at 3.6 s, before its window (4.2-5.0 s).
 #:
 #: The bounds are those of the crest check above, the outflow's of the
 #: Chanson checks, and the order of Table 4's experiment.
@@ -173,6 +178,9 @@ PREREGISTERED = {
         dict(_VISCOUS, wall_pressure='dynamic', q=0.168), 2.0, 1.6),
     'cheng_dp008_q0168_viscous_film_dynamic_walls_3s.json': (
         dict(_VISCOUS, wall_pressure='dynamic', q=0.168), 3.0, 2.6),
+    'cheng_dp008_viscous_film_relaxed_walls_5s.json': (
+        dict(_VISCOUS, wall_pressure='dynamic', wall_relaxation=0.005),
+        5.0, 4.2),
 }
 
 
