@@ -1,7 +1,7 @@
 """The state of a spillway run's chute over time, from its output files.
 
     python scripts/chute_state.py RUN_DIR [--every N | --times T ...]
-        [--x-from 0.45] [--x-to 1.38]
+        [--x-from 0.45] [--x-to 1.38] [--bins DX]
 
 One line per output file (every N-th, or those at the times T): time; the chute's wall particles'
 density (median, 99th percentile, maximum, and how many are above 1,010
@@ -10,7 +10,9 @@ water's mass on the chute and its mean speed; the outflow against q
 over the windows between the printed files, from ``flow_budget.json``;
 and the discharge over the crest against q, averaged over every output in
 that window (``probes.section_discharge`` at x = --crest-x with the
-scene's width 4 dp, as results.json's ``crest``).
+scene's width 4 dp, as results.json's ``crest``). With --bins DX, under
+each printed line the water's mass and mean speed in bins DX wide in x
+(where along the chute the water is stored and slows).
 Written to see whether the chute's walls ratchet up as the viscous-film
 Cheng flow stalls (docs/validation.md, item 8).
 """
@@ -53,6 +55,21 @@ def chute_state(fname, x_from, x_to, crest_x=0.0, dp=0.008):
                 crest=section_discharge(arrays, crest_x, 4*dp))
 
 
+def water_bins(fname, dx):
+    """(x0, x1, mass kg/m, mean speed m/s) of the water in bins dx wide
+    from the leftmost water particle's bin to the rightmost's."""
+    water = load(fname)['arrays']['water']
+    x, m = water.get('x'), water.get('m')
+    speed = np.hypot(water.get('u'), water.get('v'))
+    k = np.floor(x/dx).astype(int)
+    rows = []
+    for b in range(k.min(), k.max() + 1):
+        s = k == b
+        rows.append((b*dx, (b + 1)*dx, float(m[s].sum()),
+                     float(speed[s].mean()) if s.any() else 0.0))
+    return rows
+
+
 def outflow_between(budget, q, t0, t1):
     """The water out of the domain over [t0, t1] against q (None without
     both records)."""
@@ -93,6 +110,9 @@ def main(argv=None):
     parser.add_argument('--q', type=float, default=0.0168,
                         help="the scene's discharge (m^2/s; Cheng's)")
     parser.add_argument('--dp', type=float, default=0.008)
+    parser.add_argument('--bins', type=float, default=None,
+                        help="bin width (m) of the water's mass and speed "
+                        'along x')
     parser.add_argument('--crest-x', type=float, default=0.0,
                         help="the crest's section (m; Cheng's is x = 0)")
     args = parser.parse_args(argv)
@@ -129,6 +149,10 @@ def main(argv=None):
             s['water_p'], s['air_p'],
             '-' if out is None else '%.2f' % out,
             '-' if qc is None else '%.2f' % qc))
+        if args.bins:
+            for x0, x1, mass, speed in water_bins(fname, args.bins):
+                print('    x %.2f-%.2f m: %.2f kg/m at %.3f m/s' % (
+                    x0, x1, mass, speed))
         last_t, crest = s['t'], [s['crest']]
 
 
