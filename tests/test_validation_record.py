@@ -223,7 +223,12 @@ def _preregistered_record(name):
     '6.2 kg/m more water (the chute 3.6 of it) as its film slowed from '
     '2.00 m/s (1.2 s) to 1.86 m/s (2.0 s), after an outflow of 0.98-1.03 q '
     'over 0.8-1.2 s '
-    '(docs/validation.md, item 9)'}))
+    '(docs/validation.md, item 9)',
+    'cheng_dp008_viscous_film_relaxed_walls_5s.json': 'measured over '
+    '4.2-5.0 s: crest -1.1 %, outflow -42.8 % of q; with the walls held at '
+    "the fluid's density the film stalls as item 8's did: 0.44-0.55 q "
+    'over each 0.4 s window from 2.4 s, the lower chute storing the rest '
+    '(docs/validation.md, item 10)'}))
 def test_preregistered_record_reaches_q(name):
     """Averaged over the record's window (the last 20 % of the run): the
     discharge over the crest and the outflow within 5 % of q, both phases'
@@ -246,7 +251,10 @@ def test_preregistered_record_reaches_q(name):
     'the run (docs/validation.md, item 7)',
     'cheng_dp008_viscous_film_fluid_walls_2s.json': 'measured over '
     '1.6-2.0 s: DO at points 2-7 3.97 4.55 4.35 3.96 3.75 3.59 mg/L, '
-    'falling from point 3 (docs/validation.md, item 7)'}))
+    'falling from point 3 (docs/validation.md, item 7)',
+    'cheng_dp008_viscous_film_relaxed_walls_5s.json': 'measured over '
+    '4.2-5.0 s: DO at points 2-7 4.22 4.72 5.13 5.57 5.59 4.81 mg/L, '
+    'falling at point 7 (docs/validation.md, item 10)'}))
 def test_preregistered_record_do_rises_down_the_chute(name):
     """Over the same window the time-averaged DO does not fall from point
     2 to point 7 (as in Table 4's experiment)."""
