@@ -1,2 +1,0 @@
-# item 10 of docs/validation.md (hypothesis, amended in stop 16): the ratchet bounded from t = 0
-cd /work/main && OMP_NUM_THREADS=1 OMP_WAIT_POLICY=passive .venv/bin/sphreaer run cheng_spillway --dp 0.008 --tf 5.0 --output-interval 0.02 --average-from 4.2 --sigma-K 500 --warm-start-film viscous --wall-pressure dynamic --wall-relaxation 0.005 --openmp --continue -d /work/runs/cheng_dp008_viscous_relaxed >> /work/runs/cheng_dp008_viscous_relaxed.log 2>&1
