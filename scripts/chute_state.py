@@ -3,9 +3,10 @@
     python scripts/chute_state.py RUN_DIR [--every N | --times T ...]
         [--x-from 0.45] [--x-to 1.38] [--bins DX]
 
-One line per output file (every N-th, or those at the times T): time; the chute's wall particles'
-density (median, 99th percentile, maximum, and how many are above 1,010
-kg/m^3: the dynamic walls' density ratchet of docs/scenes.md, Walls); the
+One line per output file (every N-th, or those at the times T): time;
+the chute's wall particles' density (median, 99th percentile, maximum,
+and how many are above 1,010 kg/m^3: the dynamic walls' density ratchet
+of docs/scenes.md, Walls); the
 water's mass on the chute and its mean speed; the outflow against q
 over the windows between the printed files, from ``flow_budget.json``;
 and the discharge over the crest against q, averaged over every output in
@@ -27,8 +28,8 @@ from pysph.solver.utils import get_files, load
 from sphreaer_pysph.probes import section_discharge
 
 
-def chute_state(fname, x_from, x_to, crest_x=0.0, dp=0.008):
-    data = load(fname)
+def chute_state(data, x_from, x_to):
+    """The chute's state in an output file's ``data`` (``load``'s)."""
     arrays = data['arrays']
     t = data['solver_data']['t']
     wall = arrays['wall']
@@ -51,14 +52,12 @@ def chute_state(fname, x_from, x_to, crest_x=0.0, dp=0.008):
                 water_mass=float(m[w].sum()),
                 water_speed=float(speed.mean()) if speed.size else 0.0,
                 water_p=float(np.median(wp[w])) if w.any() else 0.0,
-                air_p=float(np.median(ap[a])) if a.any() else 0.0,
-                crest=section_discharge(arrays, crest_x, 4*dp))
+                air_p=float(np.median(ap[a])) if a.any() else 0.0)
 
 
-def water_bins(fname, dx):
-    """(x0, x1, mass kg/m, mean speed m/s) of the water in bins dx wide
-    from the leftmost water particle's bin to the rightmost's."""
-    water = load(fname)['arrays']['water']
+def water_bins(water, dx):
+    """(x0, x1, mass kg/m, mean speed m/s) of the ``water`` array in bins
+    dx wide from the leftmost particle's bin to the rightmost's."""
     x, m = water.get('x'), water.get('m')
     speed = np.hypot(water.get('u'), water.get('v'))
     k = np.floor(x/dx).astype(int)
@@ -127,19 +126,17 @@ def main(argv=None):
           'water_p_median_Pa air_p_median_Pa outflow_over_q crest_over_q')
     last_t, crest = None, []
     for i, fname in enumerate(files):
+        data = load(fname)
+        crest.append(section_discharge(data['arrays'], args.crest_x,
+                                       4*args.dp))
         if args.times is not None:
-            t = load(fname)['solver_data']['t']
+            t = data['solver_data']['t']
             printed = any(abs(t - T) < 1e-6 for T in args.times)
         else:
             printed = not i % args.every or i == len(files) - 1
         if not printed:
-            # between printed files only the crest's discharge is read
-            crest.append(section_discharge(load(fname)['arrays'],
-                                           args.crest_x, 4*args.dp))
             continue
-        s = chute_state(fname, args.x_from, args.x_to, args.crest_x,
-                        args.dp)
-        crest.append(s['crest'])
+        s = chute_state(data, args.x_from, args.x_to)
         out = (outflow_between(budget, q, last_t, s['t'])
                if q and last_t is not None else None)
         qc = np.mean(crest[1:])/q if last_t is not None else None
@@ -150,10 +147,11 @@ def main(argv=None):
             '-' if out is None else '%.2f' % out,
             '-' if qc is None else '%.2f' % qc))
         if args.bins:
-            for x0, x1, mass, speed in water_bins(fname, args.bins):
+            for x0, x1, mass, speed in water_bins(data['arrays']['water'],
+                                                  args.bins):
                 print('    x %.2f-%.2f m: %.2f kg/m at %.3f m/s' % (
                     x0, x1, mass, speed))
-        last_t, crest = s['t'], [s['crest']]
+        last_t, crest = s['t'], crest[-1:]
 
 
 if __name__ == '__main__':
