@@ -150,7 +150,8 @@ def test_steady_record_discharge_over_the_crest():
 #:   tank and air duct that flow needs; written on 2026-12-13 (stop 15)
 #:   before the run started (the command: docs/validation.md, item 9);
 #:   ``*_3s``: that run continued to 3.0 s (item 12), written on
-#:   2026-12-17 (stop 18) before the continuation started;
+#:   2026-12-17 (stop 18) before the continuation started; amended in
+#:   stop 19 to branch from item 11's run (the same flow, theta fitted);
 #: * ``*_relaxed_walls_5s``: item 10's run, the paper's walls with their
 #:   density relaxed to the fluid's (``--wall-relaxation 0.005``) from t =
 #:   0; item 10's own hypothesis is about the outflow from 2.4 s on
@@ -227,7 +228,7 @@ def _preregistered_record(name):
     'cheng_dp008_viscous_film_relaxed_walls_5s.json': 'measured over '
     '4.2-5.0 s: crest -1.1 %, outflow -42.8 % of q; with the walls held at '
     "the fluid's density the film stalls as item 8's did: 0.44-0.55 q "
-    'over each 0.4 s window from 2.4 s, the lower chute storing the rest '
+    'over each 0.4 s window of 2.4-4.0 s, the lower chute storing the rest '
     '(docs/validation.md, item 10)'}))
 def test_preregistered_record_reaches_q(name):
     """Averaged over the record's window (the last 20 % of the run): the
