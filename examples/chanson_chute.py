@@ -46,11 +46,12 @@ class ChansonScene(SpillwayScene):
         s.configure(oxygen=False)
         return s
 
-    def make_geometry(self, dp, q, tank_depth):
+    def make_geometry(self, dp, q, tank_depth, **kwargs):
         # the geometry's default head over the crest, 1.5 dc
         weir_height = tank_depth - 1.5*critical_depth(q)
         return ChansonChute(dp=dp, q=q, weir_height=weir_height,
-                            reservoir_length=0.25, back_wall=False)
+                            reservoir_length=0.25, back_wall=False,
+                            **kwargs)
 
     def crest_section(self):
         """The discharge is measured at the weir's brink."""

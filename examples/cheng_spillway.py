@@ -42,9 +42,10 @@ class ChengScene(SpillwayScene):
     Cs = ChengSpillway.Cs       # Table 2
     c0_water = 35.0             # Table 3
 
-    def make_geometry(self, dp, q, tank_depth):
+    def make_geometry(self, dp, q, tank_depth, **kwargs):
         return ChengSpillway(dp=dp, q=q, tank_depth=tank_depth,
-                             reservoir_length=0.15, back_wall=False)
+                             reservoir_length=0.15, back_wall=False,
+                             **kwargs)
 
     def case_results(self, arrays, times, window):
         g = self.geometry

@@ -273,6 +273,12 @@ class SpillwayScene(Application):
         group.add_argument('--tank-depth', dest='tank_depth', type=float,
                            default=self.default_tank_depth,
                            help='Depth of water in the reservoir (m).')
+        group.add_argument('--downstream-length', dest='downstream_length',
+                           type=float, default=None,
+                           help='Length of the flat floor past the toe (m), '
+                           'the outflow %d dp before its end; default the '
+                           'geometry\'s (docs/geometry.md).'
+                           % self.outlet_columns)
         group.add_argument('--air-inflow-speed', dest='air_inflow_speed',
                            type=float, default=None,
                            help='Speed of the air buffer at the inflow '
@@ -334,8 +340,22 @@ class SpillwayScene(Application):
         if not (o.tank_depth is not None and o.tank_depth > 0):
             raise InputError('--tank-depth must be > 0, got %r'
                              % o.tank_depth)
+        # the outflow (outlet_columns dp before the floor's end) at least
+        # 2 dp past the toe, so that the chute and the toe's probe are in
+        # the fluid, not in the outlet buffers
+        least_floor = (self.outlet_columns + 2)*o.dp
+        if o.downstream_length is not None and \
+                not o.downstream_length >= least_floor - 1e-12:
+            raise InputError(
+                '--downstream-length must be >= %g m at dp = %g m (the '
+                'outflow, %d dp before the floor\'s end, at least 2 dp past '
+                'the toe), got %r' % (least_floor, o.dp, self.outlet_columns,
+                                     o.downstream_length))
+        extra = ({} if o.downstream_length is None else
+                 dict(downstream_length=o.downstream_length))
         try:
-            self.geometry = self.make_geometry(o.dp, o.q, o.tank_depth)
+            self.geometry = self.make_geometry(o.dp, o.q, o.tank_depth,
+                                               **extra)
             self._surface = None      # of the initial pool, when needed
         except ValueError as exc:
             raise InputError('--tank-depth %g m: %s' % (o.tank_depth, exc))
@@ -394,9 +414,10 @@ class SpillwayScene(Application):
                        restart_record(o.restart_file))
 
 
-    def make_geometry(self, dp, q, tank_depth):
+    def make_geometry(self, dp, q, tank_depth, **kwargs):
         """The scene's :class:`geometry.SpillwayGeometry` (no back wall,
-        tank_depth > 0); a ValueError for an impossible one becomes an
+        tank_depth > 0; ``kwargs``, e.g. downstream_length, go to the
+        geometry); a ValueError for an impossible one becomes an
         InputError naming --tank-depth."""
         raise NotImplementedError
 

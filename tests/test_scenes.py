@@ -35,6 +35,10 @@ def sphreaer(*args, timeout=900):
     ('cheng_spillway', ['--air-band', '0.6'], '--air-band'),
     ('cheng_spillway', ['--air-inflow-speed', '-1'], '--air-inflow-speed'),
     ('cheng_spillway', ['--average-from', '5'], '--average-from'),
+    # the outflow 5 dp before the floor's end and >= 2 dp past the toe
+    ('cheng_spillway', ['--dp', '0.008', '--downstream-length', '0.05'],
+     '--downstream-length'),
+    ('chanson_chute', ['--downstream-length', '-1'], '--downstream-length'),
     ('cheng_spillway', ['--wall-pressure', 'fluid', '--reset-wall-density'],
      '--reset-wall-density'),
     # PySPH's space-filling-curve searches segfault on these scenes
@@ -89,6 +93,38 @@ def test_inflow_buffer_feeds_q(dp):
     assert np.all(inlet.u == U)
     fed = U*np.sum(inlet.m)/app.buffer_length/1000.0  # m^2/s
     assert fed == pytest.approx(0.0168, rel=1e-12)
+
+
+@pytest.mark.parametrize('length', [None, 0.06])
+def test_downstream_length_moves_the_floor_end_and_the_outflow(length):
+    """--downstream-length sets the floor past the toe: the geometry ends
+    that far past the toe, the outflow stays 5 dp before the end, the walls
+    run to the end and no water or air particle starts past the outflow's
+    buffers."""
+    from sphreaer_pysph.examples.cheng_spillway import ChengScene
+    dp = 0.008
+    app = ChengScene()
+    app.args = ['--dp', str(dp)] + ([] if length is None else
+                                    ['--downstream-length', str(length)])
+    app._parse_command_line(force=True)
+    app.scheme.consume_user_options(app.options)
+    app.consume_user_options()
+    app.configure_scheme()
+    g = app.geometry
+    expected = 0.2 if length is None else length     # ChengSpillway's default
+    assert g.x_end - g.toe[0] == pytest.approx(expected, abs=1e-12)
+    assert g.x_end - app.x_out == pytest.approx(5*dp, abs=1e-12)
+    arrays = {pa.name: pa for pa in app.create_particles()}
+    wall = arrays['wall']
+    floor = np.abs(wall.y - g.toe[1]) < 3*dp
+    assert wall.x[floor].max() >= g.x_end - dp
+    # the warm start's water ends at the outflow; the air fills the duct
+    # to the floor's end (what is past the outflow moves to its buffer on
+    # the first step)
+    assert arrays['water'].x.max() < app.x_out
+    assert app.x_out < arrays['air'].x.max() < g.x_end
+    # the outlet buffers fill from the outflow as the fluid crosses it
+    assert arrays['outlet'].get_number_of_particles() == 0
 
 
 def _check_budgets(results, tol=1e-9):
