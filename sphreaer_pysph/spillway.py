@@ -714,6 +714,7 @@ class SpillwayScene(Application):
                  inflow_depth=self.inflow_depth, Cu=self.Cu,
                  inflow_velocity=self.inflow_velocity,
                  output_interval=self.options.output_interval,
+                 downstream_length=self.geometry.downstream_length,
                  x_in=self.geometry.x_start, x_out=self.x_out,
                  outlet_length=self.outlet_length,
                  outlet_run_out=self.outlet_run_out, openmp=bool(

@@ -114,6 +114,7 @@ def test_downstream_length_moves_the_floor_end_and_the_outflow(length):
     expected = 0.2 if length is None else length     # ChengSpillway's default
     assert g.x_end - g.toe[0] == pytest.approx(expected, abs=1e-12)
     assert g.x_end - app.x_out == pytest.approx(5*dp, abs=1e-12)
+    assert app.parameters()['downstream_length'] == pytest.approx(expected)
     arrays = {pa.name: pa for pa in app.create_particles()}
     wall = arrays['wall']
     floor = np.abs(wall.y - g.toe[1]) < 3*dp

@@ -182,6 +182,10 @@ PREREGISTERED = {
     'cheng_dp008_viscous_film_relaxed_walls_5s.json': (
         dict(_VISCOUS, wall_pressure='dynamic', wall_relaxation=0.005),
         5.0, 4.2),
+    # item 13: item 10's run with 0.06 m of floor past the toe
+    'cheng_dp008_viscous_film_relaxed_walls_short_floor_4s.json': (
+        dict(_VISCOUS, wall_pressure='dynamic', wall_relaxation=0.005,
+             downstream_length=0.06), 4.0, 3.2),
 }
 
 
