@@ -422,7 +422,21 @@ def test_theta_check_runs_the_fitted_theta(fitted_on):
         fitted['averaging']['t_from'])
 
 
-@pytest.mark.parametrize('fitted_on', sorted(THETA_PAIRS))
+#: check records that missed issue 4's bounds, with the measured numbers
+THETA_CHECK_FAILED = {
+    'cheng_dp008_q0168_viscous_film_dynamic_walls_2s.json': 'measured '
+    'over 1.6-2.0 s with theta = 0.6691: DO 2.15 2.68 3.30 3.95 4.45 4.96 '
+    'mg/L (-27 -21 -18 -9 -9 -7 %), mean 15.0 %, r\'\' = 1.66 (-6.5 %); '
+    'ln r grew 0.88 times as much as theta at every point, where the '
+    'fit\'s law is 1 (docs/validation.md, item 11)',
+}
+
+
+@pytest.mark.parametrize('fitted_on', [pytest.param(
+    name, id=name, marks=([pytest.mark.xfail(
+        strict=True, reason=THETA_CHECK_FAILED[name])]
+        if name in THETA_CHECK_FAILED else []))
+    for name in sorted(THETA_PAIRS)])
 def test_theta_check_meets_issue4_bounds(fitted_on):
     """Issue 4's goal on the check run (at dp = 0.008 here, not yet the
     paper's 0.004): Table 4 mean |error| at most 8.8 %, every point

@@ -1,2 +1,0 @@
-# item 11 of docs/validation.md (pre-registered, stop 17): theta fitted on item 9's r'', the check from t = 0
-cd /work/main && OMP_NUM_THREADS=1 OMP_WAIT_POLICY=passive .venv/bin/sphreaer run cheng_spillway --dp 0.008 --q 0.168 --tank-depth 0.3 --air-band 0.15 --tf 2.0 --output-interval 0.02 --average-from 1.6 --sigma-K 500 --warm-start-film viscous --wall-pressure dynamic --theta 0.6691 --openmp --continue -d /work/runs/cheng_dp008_q0168_theta_fit >> /work/runs/cheng_dp008_q0168_theta_fit.log 2>&1
