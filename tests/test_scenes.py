@@ -99,8 +99,8 @@ def test_inflow_buffer_feeds_q(dp):
 def test_downstream_length_moves_the_floor_end_and_the_outflow(length):
     """--downstream-length sets the floor past the toe: the geometry ends
     that far past the toe, the outflow stays 5 dp before the end, the walls
-    run to the end and no water or air particle starts past the outflow's
-    buffers."""
+    run to the end, the warm start's water stops before the outflow and
+    results.json's parameters carry the length."""
     from sphreaer_pysph.examples.cheng_spillway import ChengScene
     dp = 0.008
     app = ChengScene()
