@@ -279,8 +279,9 @@ def test_water_only_record_reaches_q():
     """The open boundaries and the discharge probes on the committed
     single-phase Cheng run (--no-air-phase, 2 s, averaged over 1.6-2.0 s):
     the crest discharge within the 5 % fixed for the steady check above,
-    the outflow too, and the water budget closed. (The two-phase scene does
-    not reach a steady state yet: docs/validation.md.)"""
+    the outflow too, and the water budget closed. (The two-phase scene
+    reaches one only at the q = 0.168 reading so far: docs/validation.md,
+    item 12.)"""
     with open(WATER_ONLY) as f:
         rec = json.load(f)
     assert rec['parameters']['air_phase'] is False

@@ -1,2 +1,0 @@
-# item 12 of docs/validation.md (pre-registered stop 18, amended stop 19): item 11's run (theta 0.6691) continued from its 2.0 s output to 3.0 s
-cd /work/main && OMP_NUM_THREADS=2 OMP_WAIT_POLICY=passive .venv/bin/sphreaer run cheng_spillway --dp 0.008 --q 0.168 --tank-depth 0.3 --air-band 0.15 --tf 3.0 --output-interval 0.02 --average-from 2.6 --sigma-K 500 --warm-start-film viscous --wall-pressure dynamic --theta 0.6691 --openmp --continue -d /work/runs/cheng_dp008_q0168_3s >> /work/runs/cheng_dp008_q0168_3s.log 2>&1
