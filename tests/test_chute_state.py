@@ -8,7 +8,7 @@ import os
 import numpy as np
 import pytest
 from pysph.base.utils import get_particle_array
-from pysph.solver.utils import dump
+from pysph.solver.utils import dump, load
 
 SCRIPT = os.path.join(os.path.dirname(__file__), '..', 'scripts',
                       'chute_state.py')
@@ -55,7 +55,6 @@ def run_dir(tmp_path_factory):
 
 
 def test_chute_state_of_one_file(chute_state, run_dir):
-    from pysph.solver.utils import load
     s = chute_state.chute_state(load(str(run_dir / 'cheng_spillway_0.hdf5')),
                                 0.45, 1.38)
     # Walls on [0.45, 1.38): 1000, 1005, 1020, 1030, 1000.
