@@ -1,6 +1,7 @@
 """scripts/chute_state.py: the chute's state per output file (the numbers
 docs/validation.md quotes for items 8-13), checked on hand-made output
-files whose every printed number is worked out here by hand."""
+files, with the expected values worked out here by hand (not copied from
+the script's output)."""
 import importlib.util
 import json
 import os

@@ -189,12 +189,12 @@ PREREGISTERED = {
 }
 
 
-def _preregistered_params(failed):
-    """The records, with a strict xfail on those that failed the check
-    (``failed``: file name -> the measured numbers)."""
+def _preregistered_params(failed, names=PREREGISTERED):
+    """The records ``names``, with a strict xfail on those that failed the
+    check (``failed``: file name -> the measured numbers)."""
     return [pytest.param(name, id=name, marks=(
         [pytest.mark.xfail(strict=True, reason=failed[name])]
-        if name in failed else [])) for name in PREREGISTERED]
+        if name in failed else [])) for name in names]
 
 
 def _preregistered_record(name):
@@ -433,11 +433,8 @@ THETA_CHECK_FAILED = {
 }
 
 
-@pytest.mark.parametrize('fitted_on', [pytest.param(
-    name, id=name, marks=([pytest.mark.xfail(
-        strict=True, reason=THETA_CHECK_FAILED[name])]
-        if name in THETA_CHECK_FAILED else []))
-    for name in sorted(THETA_PAIRS)])
+@pytest.mark.parametrize('fitted_on', _preregistered_params(
+    THETA_CHECK_FAILED, sorted(THETA_PAIRS)))
 def test_theta_check_meets_issue4_bounds(fitted_on):
     """Issue 4's goal on the check run (at dp = 0.008 here, not yet the
     paper's 0.004): Table 4 mean |error| at most 8.8 %, every point
