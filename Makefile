@@ -66,7 +66,7 @@ demo: $(STAMP)
 
 # The main job: Cheng's spillway at a coarse resolution (docs/scenes.md);
 # prints DO at the points beside Table 4 and names the plots.
-CHENG_ARGS ?= --dp 0.006 --tf 0.15
+CHENG_ARGS ?= --dp 0.008 --tf 0.15
 cheng: $(STAMP)
 	OMP_WAIT_POLICY=$${OMP_WAIT_POLICY:-passive} \
 	$(VENV)/bin/sphreaer run cheng_spillway --openmp -d outputs/cheng_spillway $(CHENG_ARGS)

@@ -5,9 +5,10 @@ and Cheng, X., Chen, Y. & Luo, L. "Numerical simulation of air-water
 two-phase flow over stepped spillways", Sci. China E 49 (2006) 674-684;
 the case of Wan et al., Water 2017, 9, 565, Section 5 (Tables 2-5): a WES
 crest y = 0.0304 x^1.85 (cm) meeting a 1:0.75 chute at T = (0.4145,
-0.2987) m, 40 steps 0.033 x 0.025 m, q = 0.0168 m^2/s, DO 1.29 mg/L at the
-crest, saturation 10.48 mg/L. The experiment's DO at points 2..7 and r'' at
-the toe are Table 4 and Table 5.
+0.2987) m, 40 steps 0.033 x 0.025 m, q = 0.0168 m^2/s as printed (read by
+default as 0.168 m^2/s, whose critical depth is the text's hc = 0.14 m:
+``--reading``), DO 1.29 mg/L at the crest, saturation 10.48 mg/L. The
+experiment's DO at points 2..7 and r'' at the toe are Table 4 and Table 5.
 
 The geometry is :class:`sphreaer_pysph.geometry.ChengSpillway`
 (docs/geometry.md), the flow domain
@@ -28,11 +29,21 @@ from sphreaer_pysph.spillway import SpillwayScene
 class ChengScene(SpillwayScene):
     case = 'cheng'
     default_dp = 0.004          # Table 3
-    default_q = 0.0168          # Table 2
     default_tf = 2.0
-    # The paper's tank is Hs = 0.8 m deep; 0.1 m gives the same flow over
-    # the crest for 1/8 of the reservoir's particles (docs/scenes.md).
-    default_tank_depth = 0.1
+    #: Table 2's discharge is printed as q = 0.0168 m^2/s, but the text's
+    #: "hc about 0.14 m" is the critical depth of q = 0.168 (0.0168 gives
+    #: 0.031 m): ``--reading`` picks one, with the reservoir and the air
+    #: duct that go with it; --q, --tank-depth, --air-band override them
+    #: (docs/scenes.md, The two readings of Table 2's q). The paper's tank
+    #: is Hs = 0.8 m deep; these give the same flow over the crest for
+    #: far fewer particles. The air band None is the scene's 1.6 dc.
+    readings = {
+        # the default: its two-phase flow is steady (docs/validation.md,
+        # items 9 and 12); at 'printed' the chute's film stalls (8, 10, 13)
+        'hc': dict(q=0.168, tank_depth=0.3, air_band=0.15),
+        'printed': dict(q=0.0168, tank_depth=0.1, air_band=None),
+    }
+    default_reading = 'hc'
     # From the skimming layer the two-phase chute flow stalls; from the
     # laminar film of the artificial viscosity it carried q over 1.6-2.4 s
     # before it stalled too (docs/validation.md, items 7-8; docs/scenes.md,
@@ -41,6 +52,28 @@ class ChengScene(SpillwayScene):
     Cu = ChengSpillway.Cu       # Table 2
     Cs = ChengSpillway.Cs       # Table 2
     c0_water = 35.0             # Table 3
+
+    def add_user_options(self, group):
+        super().add_user_options(group)
+        group.add_argument(
+            '--reading', choices=sorted(self.readings),
+            default=self.default_reading,
+            help="Table 2's q: 'hc' reads it as 0.168 m^2/s, the critical "
+            "depth hc = 0.14 m of the paper's text, with a 0.3 m reservoir "
+            "and a 0.15 m air band; 'printed' as 0.0168 m^2/s, with 0.1 m "
+            "and 1.6 dc (default: %(default)s; docs/scenes.md).")
+
+    def consume_user_options(self):
+        o = self.options
+        for key, value in self.readings[o.reading].items():
+            if getattr(o, key) is None:
+                setattr(o, key, value)
+        super().consume_user_options()
+
+    def parameters(self):
+        p = super().parameters()
+        p['reading'] = self.options.reading
+        return p
 
     def make_geometry(self, dp, q, tank_depth, **kwargs):
         return ChengSpillway(dp=dp, q=q, tank_depth=tank_depth,

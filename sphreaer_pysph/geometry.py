@@ -885,7 +885,14 @@ def duct_lid(geometry, band, x_from, top=None, floor_band=None):
     offset = band/math.cos(math.atan(slope))
     x1 = x0 + (y0 + offset - top)/slope
     x2 = x0 + (y0 + offset - floor_band)/slope
-    if not x_from < x1 < x2 < geometry.x_end:
+    if not x2 < geometry.x_end:
+        # the sloped lid reaches the floor band's height past the floor
+        raise ValueError('the duct lid does not fit: band %g m over the '
+                         'chute meets the floor band at x = %.4f m, past '
+                         'the floor\'s end x = %.4f m (a thinner band or a '
+                         'longer --downstream-length)'
+                         % (band, x2, geometry.x_end))
+    if not x_from < x1 < x2:
         raise ValueError('the duct lid does not fit: band %g m, top %g m'
                          % (band, top))
     return Lid([(x_from, top), (x1, top), (x2, floor_band),

@@ -1,7 +1,7 @@
 """What accuracy costs in time: Cheng's spillway over dp and the cost levers
 of shared/notes/model.md (issue 4), as an automan study.
 
-    python studies/accuracy_cost.py ChengCost       # 5 s per case
+    python studies/accuracy_cost.py ChengCost       # 3 s per case
     python studies/accuracy_cost.py ChengLeverCost  # 10 ms: the costs only
     python studies/accuracy_cost.py Smoke           # 5 ms: checks the study
 
@@ -14,20 +14,24 @@ r'' error, wall time, particle-steps, steps) to
 ``docs/accuracy_cost_table.md`` and the plot of error against wall time to
 ``docs/figures/accuracy_cost.png``, which docs/accuracy_cost.md discusses.
 
-``ChengCost`` runs each case the way the two-phase record of
-docs/validation.md item 7 was made: the viscous warm start, the paper's
-walls, alpha = 0.1, 5 s of flow averaged over 4.2-5.0 s (the film takes
-2.7 s from the crest to the toe), with dp = 0.008 as the baseline (the
-finest this machine runs in a session: about 3.5 hours on 2 threads). Its
-baseline case is the command of the pre-registered record
-``docs/validation/cheng_dp008_viscous_film_dynamic_walls_5s.json``.
-The levers, each against that baseline:
+``ChengCost`` runs each case the way the steady two-phase record of
+docs/validation.md item 12 was made: Table 2's q read as 0.168 m^2/s (the
+scene's default reading, with its 0.3 m reservoir and 0.15 m air band),
+the viscous warm start, the paper's walls, alpha = 0.1, 3 s of flow
+averaged over 2.6-3.0 s (the flow is steady from about 2 s), with dp =
+0.008 as the baseline (about 2 hours per second of flow on one thread).
+Its baseline case is the command of the pre-registered record
+``docs/validation/cheng_dp008_q0168_viscous_film_dynamic_walls_3s.json``
+at the paper's theta (that record's run had theta fitted; the flow does
+not depend on theta, docs/validation.md item 11). Until stop 22 the
+study was defined on the printed q (5 s, averaged over 4.2-5.0 s), whose
+film stalls; it was never run. The levers, each against that baseline:
 
 * resolution: dp = 0.008, 0.006, 0.004 (the paper's);
 * the air's sound speed: the paper's B_air = B_water against c_air = 40 m/s
   (which needs ``--water-continuity water-walls``, docs/theory.md 19);
-* the air: a duct 1.6 dc deep over the flow against a deeper one (3.2 dc,
-  towards the paper's box of air);
+* the air: the 0.15 m duct over the flow against one twice as deep
+  (towards the paper's box of air);
 * the start: the viscous film against the skimming layer and a dry chute;
 * the time step: CFL 0.2 (eq. 23) against 0.3 (the stability margins of
   docs/stability.md);
@@ -58,12 +62,12 @@ def sphreaer():
 
 
 class ChengCost(Problem):
-    """The Cheng case over the levers, 5 s of flow from the viscous warm
-    start, averaged over 4.2-5.0 s."""
+    """The Cheng case over the levers, 3 s of flow from the viscous warm
+    start at the hc reading, averaged over 2.6-3.0 s."""
     # adds `-d <case folder>`; a case is done when its .info says completed
     task_cls = PySPHTask
-    tf = 5.0
-    average_from = 4.2
+    tf = 3.0
+    average_from = 2.6
     output_interval = 0.02
     #: cores automan reserves per case (each case runs on one thread)
     n_core = 1
@@ -78,7 +82,7 @@ class ChengCost(Problem):
         'dp0.006': dict(dp=0.006),
         'dp0.004': dict(dp=0.004),
         'soft_air': dict(c0_air=40.0, water_continuity='water-walls'),
-        'deep_air': dict(air_band=0.098),
+        'deep_air': dict(air_band=0.3),
         'skimming_start': dict(warm_start_film='skimming'),
         'dry_start': dict(no_warm_start=None),
         'cfl0.3': dict(cfl=0.3),
@@ -139,13 +143,14 @@ class ChengLeverCost(ChengCost):
     moments, before the fast water compresses the air and the air's time
     step falls (docs/performance.md). Kept as it was run (commit f313908,
     docs/accuracy_cost_levers_table.md): dp = 0.006 and the skimming
-    warm start as the baseline, before the viscous film existed."""
+    warm start as the baseline, before the viscous film existed, and
+    Table 2's q as printed (the scene's default reading then)."""
     tf = 0.01
     average_from = 0.0
     output_interval = 0.005
     #: one case at a time, so that the cases are timed alike
     n_core = 2
-    baseline = dict(dp=0.006)
+    baseline = dict(dp=0.006, reading='printed')
     levers = {
         'dp0.006': {},
         'dp0.008': dict(dp=0.008),

@@ -358,10 +358,11 @@ def test_cheng_scene_on_two_ranks(tmp_path, walls):
     # The skimming warm start: its water (1.74 m/s at the toe) reaches the
     # outlet within these 3 ms; the default viscous film's (0.56 m/s) did
     # not with the 'fluid' walls (CI of stop 14), and the test needs
-    # particles crossing into both outlets.
+    # particles crossing into both outlets. Table 2's q as printed: the
+    # flow these tolerances were measured on, and fewer particles.
     args = ['run', 'cheng_spillway', '--dp', '0.008', '--tf', '0.003',
             '--output-interval', '0.001', '-q', '--wall-pressure', walls,
-            '--warm-start-film', 'skimming']
+            '--warm-start-film', 'skimming', '--reading', 'printed']
     out = {}
     for ranks in (1, RANKS):
         d = tmp_path/('r%d' % ranks)

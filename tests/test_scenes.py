@@ -24,7 +24,9 @@ def sphreaer(*args, timeout=900):
 @pytest.mark.parametrize('name, args, word', [
     ('cheng_spillway', ['--q', '0'], '--q'),
     ('cheng_spillway', ['--q', '-0.01'], '--q'),
-    ('cheng_spillway', ['--dp', '0.01'], 'too coarse'),
+    ('cheng_spillway', ['--dp', '0.05'], 'too coarse'),
+    ('cheng_spillway', ['--reading', 'printed', '--dp', '0.01'],
+     'too coarse'),
     ('cheng_spillway', ['--dp', '-1'], '--dp'),
     ('cheng_spillway', ['--air-band', '0.01'], '--air-band'),
     ('cheng_spillway', ['--tank-depth', '0.05'], '--tank-depth'),
@@ -38,6 +40,9 @@ def sphreaer(*args, timeout=900):
     # the outflow 5 dp before the floor's end and >= 2 dp past the toe
     ('cheng_spillway', ['--dp', '0.008', '--downstream-length', '0.05'],
      '--downstream-length'),
+    # the hc reading's air band meets the floor 0.075 m past the toe
+    ('cheng_spillway', ['--dp', '0.008', '--downstream-length', '0.07'],
+     'longer --downstream-length'),
     ('chanson_chute', ['--downstream-length', '-1'], '--downstream-length'),
     ('cheng_spillway', ['--wall-pressure', 'fluid', '--reset-wall-density'],
      '--reset-wall-density'),
@@ -74,14 +79,52 @@ def test_unwritable_output_folder(tmp_path):
     assert 'output folder' in proc.stderr.strip().splitlines()[-1]
 
 
-@pytest.mark.parametrize('dp', [0.004, 0.006, 0.008])
-def test_inflow_buffer_feeds_q(dp):
-    """The water buffer moves at U = q/(rows dp), so that its particles
-    (rho0 dp^2 each) feed exactly rho0 q; its rows are those the scene
-    builds."""
+def _cheng(args):
     from sphreaer_pysph.examples.cheng_spillway import ChengScene
     app = ChengScene()
-    app.args = ['--dp', str(dp)]
+    app.args = args
+    app._parse_command_line(force=True)
+    app.scheme.consume_user_options(app.options)
+    app.consume_user_options()
+    app.configure_scheme()
+    return app
+
+
+@pytest.mark.parametrize('args, q, tank, band', [
+    ([], 0.168, 0.3, 0.15),
+    (['--reading', 'hc'], 0.168, 0.3, 0.15),
+    (['--reading', 'printed'], 0.0168, 0.1, None),
+    # the options given override the reading's
+    (['--reading', 'printed', '--q', '0.02'], 0.02, 0.1, None),
+    (['--tank-depth', '0.35', '--air-band', '0.18'], 0.168, 0.35, 0.18),
+])
+def test_reading_of_table2_q_sets_the_defaults(args, q, tank, band):
+    """--reading picks Table 2's q as the paper's hc gives it (0.168
+    m^2/s, the default) or as printed (0.0168), with the reservoir and air
+    band of each (None: the scene's 1.6 dc, at least dc/2 + 6 dp); the
+    critical depth follows q, and results.json's parameters carry all."""
+    app = _cheng(['--dp', '0.008'] + args)
+    g = app.geometry
+    assert app.q == q and g.q == q
+    assert g.dc == pytest.approx((q*q/9.81)**(1/3), rel=5e-3)
+    if band is None:
+        band = max(1.6*g.dc, 0.5*g.dc + 6*0.008)
+    assert app.air_band == pytest.approx(band, rel=1e-12)
+    p = app.parameters()
+    assert (p['q'], p['tank_depth']) == (q, tank)
+    assert p['reading'] == ('printed' if 'printed' in args else 'hc')
+
+
+@pytest.mark.parametrize('reading, q', [('hc', 0.168),
+                                        ('printed', 0.0168)])
+@pytest.mark.parametrize('dp', [0.004, 0.006, 0.008])
+def test_inflow_buffer_feeds_q(dp, reading, q):
+    """The water buffer moves at U = q/(rows dp), so that its particles
+    (rho0 dp^2 each) feed exactly rho0 q, at either reading of Table 2's
+    q; its rows are those the scene builds."""
+    from sphreaer_pysph.examples.cheng_spillway import ChengScene
+    app = ChengScene()
+    app.args = ['--dp', str(dp), '--reading', reading]
     app._parse_command_line(force=True)
     app.scheme.consume_user_options(app.options)
     app.consume_user_options()
@@ -92,20 +135,24 @@ def test_inflow_buffer_feeds_q(dp):
     U = inlet.u[0]
     assert np.all(inlet.u == U)
     fed = U*np.sum(inlet.m)/app.buffer_length/1000.0  # m^2/s
-    assert fed == pytest.approx(0.0168, rel=1e-12)
+    assert fed == pytest.approx(q, rel=1e-12)
 
 
-@pytest.mark.parametrize('length', [None, 0.06])
-def test_downstream_length_moves_the_floor_end_and_the_outflow(length):
+@pytest.mark.parametrize('length, reading', [(None, 'hc'),
+                                             (0.06, 'printed')])
+def test_downstream_length_moves_the_floor_end_and_the_outflow(length,
+                                                               reading):
     """--downstream-length sets the floor past the toe: the geometry ends
     that far past the toe, the outflow stays 5 dp before the end, the walls
     run to the end, the warm start's water stops before the outflow and
-    results.json's parameters carry the length."""
+    results.json's parameters carry the length. (0.06 m is item 13's
+    floor, at the printed q: the hc reading's 0.15 m air band meets the
+    floor 0.075 m past the toe.)"""
     from sphreaer_pysph.examples.cheng_spillway import ChengScene
     dp = 0.008
     app = ChengScene()
-    app.args = ['--dp', str(dp)] + ([] if length is None else
-                                    ['--downstream-length', str(length)])
+    app.args = ['--dp', str(dp), '--reading', reading] + (
+        [] if length is None else ['--downstream-length', str(length)])
     app._parse_command_line(force=True)
     app.scheme.consume_user_options(app.options)
     app.consume_user_options()
@@ -139,7 +186,8 @@ def _check_budgets(results, tol=1e-9):
 @pytest.fixture(scope='module')
 def cheng_run(tmp_path_factory):
     out = tmp_path_factory.mktemp('cheng')
-    proc = sphreaer('run', 'cheng_spillway', '--dp', '0.006', '--tf',
+    # the scene's defaults (the hc reading of Table 2's q), coarse
+    proc = sphreaer('run', 'cheng_spillway', '--dp', '0.008', '--tf',
                     '0.006', '--output-interval', '0.002', '-q', '-d', out)
     assert proc.returncode == 0, proc.stderr[-3000:]
     return out
@@ -148,7 +196,10 @@ def cheng_run(tmp_path_factory):
 def test_cheng_short_run_writes_results(cheng_run):
     res = json.loads((cheng_run/'results.json').read_text())
     assert res['case'] == 'cheng'
-    assert res['parameters']['dp'] == 0.006
+    assert res['parameters']['dp'] == 0.008
+    assert res['parameters']['reading'] == 'hc'
+    assert (res['parameters']['tank_depth'],
+            res['parameters']['air_band']) == (0.3, 0.15)
     assert res['parameters']['water_continuity'] == 'all'
     assert res['parameters']['warm_start'] is True
     assert res['parameters']['air_outlet'] == 'pressure'
@@ -165,7 +216,7 @@ def test_cheng_short_run_writes_results(cheng_run):
     do = res['budgets']['do']
     assert do['source'] > 0 and do['exchange'] is not None
     assert abs(do['closure']) <= 1e-9*do['source']
-    assert res['discharge']['q'] == 0.0168
+    assert res['discharge']['q'] == 0.168
     for png in ('snapshot.png', 'do_profile.png'):
         assert (cheng_run/png).stat().st_size > 1000
 
@@ -188,8 +239,10 @@ def test_cheng_do_bounded_and_phases_kept(cheng_run):
     C, rho = w.get('C'), w.get('rho')
     assert np.all(C >= 1.29*rho.min()/first.max()*(1 - 1e-12))
     assert np.all(C <= 10.48*rho.max()/first.min()*(1 + 1e-12))
-    # a real bound: the density changes are small
-    assert rho.min()/first.max() > 0.98
+    # a real bound: the density changes are small (measured 0.967 at the
+    # hc reading, whose warm start is 4.2 m/s at c0 = 35 m/s; this bound
+    # was 0.98 on the slower printed reading's run until stop 22)
+    assert rho.min()/first.max() > 0.95
     # the air carries no DO property: only the water and its buffers do
     assert 'C' not in last['air'].properties
     assert 'C' in last['inlet'].properties
@@ -201,8 +254,8 @@ def test_walls_hold_the_fluid(cheng_run):
     first 0.4 s of the dp = 0.006 run of docs/validation.md the water came
     no closer than 0.30 dp to the wall surface)."""
     from sphreaer_pysph.examples.cheng_spillway import ChengScene
-    g = ChengScene().make_geometry(0.006, 0.0168,
-                                   ChengScene.default_tank_depth)
+    par = json.loads((cheng_run/'results.json').read_text())['parameters']
+    g = ChengScene().make_geometry(par['dp'], par['q'], par['tank_depth'])
     for f in get_files(str(cheng_run)):
         arrays = load(f)['arrays']
         for name in ('water', 'air'):
@@ -229,7 +282,7 @@ def test_restart_continues_the_budgets(cheng_run, tmp_path):
     at = [f for f in get_files(str(cheng_run)) if
           abs(load(f)['solver_data']['t'] - 0.004) < 1e-9][0]
     out = tmp_path/'resumed'
-    proc = sphreaer('run', 'cheng_spillway', '--dp', '0.006', '--tf',
+    proc = sphreaer('run', 'cheng_spillway', '--dp', '0.008', '--tf',
                     '0.006', '--output-interval', '0.002', '-q', '-d', out,
                     '--restart-file', at)
     assert proc.returncode == 0, proc.stderr[-3000:]
@@ -254,7 +307,7 @@ def test_continue_an_interrupted_run(cheng_run, tmp_path):
     state and budgets."""
     straight = json.loads((cheng_run/'results.json').read_text())
     out = tmp_path/'broken'
-    args = ['run', 'cheng_spillway', '--dp', '0.006', '--tf', '0.006',
+    args = ['run', 'cheng_spillway', '--dp', '0.008', '--tf', '0.006',
             '--output-interval', '0.002', '-q', '-d', out]
     proc = sphreaer(*(args + ['--max-steps', '700']))
     assert proc.returncode == 0, proc.stderr[-3000:]
@@ -277,7 +330,7 @@ def test_output_files_hold_the_rates_a_restart_needs(cheng_run, tmp_path):
     from sphreaer_pysph.examples.cheng_spillway import ChengScene
     src = get_files(str(cheng_run))[1]
     app = ChengScene()
-    app.args = ['--dp', '0.006']
+    app.args = ['--dp', '0.008']
     app._parse_command_line(force=True)
     app.scheme.consume_user_options(app.options)
     app.consume_user_options()
@@ -320,7 +373,7 @@ def test_restart_without_budget_record_is_refused(cheng_run, tmp_path):
     lone.mkdir()
     src = get_files(str(cheng_run))[1]
     (lone/os.path.basename(src)).write_bytes(open(src, 'rb').read())
-    proc = sphreaer('run', 'cheng_spillway', '--dp', '0.006', '-q', '-d',
+    proc = sphreaer('run', 'cheng_spillway', '--dp', '0.008', '-q', '-d',
                     tmp_path/'out', '--restart-file',
                     lone/os.path.basename(src), timeout=120)
     assert proc.returncode == 2, proc.stderr
@@ -345,7 +398,8 @@ def test_chanson_short_run_hydrodynamics_only(tmp_path):
 @pytest.mark.parametrize('film, alpha', [('skimming', 0.1),
                                          ('viscous', 0.1),
                                          ('viscous', 0.03)])
-def test_warm_start_layer_carries_q(film, alpha):
+@pytest.mark.parametrize('reading', ['hc', 'printed'])
+def test_warm_start_layer_carries_q(film, alpha, reading):
     """The warm start's layer on the chute: its depth normal to the
     pseudo-bottom is the skimming flow's (f = 0.2) or the laminar film's
     with nu = alpha h c0/8, and it carries q (the water's mass flux through
@@ -354,13 +408,13 @@ def test_warm_start_layer_carries_q(film, alpha):
     dp = 0.006
     app = ChengScene()
     app.args = ['--dp', str(dp), '--warm-start-film', film,
-                '--alpha', str(alpha)]
+                '--alpha', str(alpha), '--reading', reading]
     app._parse_command_line(force=True)
     app.scheme.consume_user_options(app.options)
     app.consume_user_options()
     app.configure_scheme()
     water = [pa for pa in app.create_particles() if pa.name == 'water'][0]
-    g, q = app.geometry, 0.0168
+    g, q = app.geometry, app.q
     a = np.radians(g.chute_angle)
     if film == 'skimming':
         depth = (0.2*q*q/(8*9.8*np.sin(a)))**(1/3)   # the scheme's g
@@ -368,7 +422,10 @@ def test_warm_start_layer_carries_q(film, alpha):
         nu = alpha*1.225*dp*35.0/8.0
         depth = (3*nu*q/(9.8*np.sin(a)))**(1/3)
     assert app.warm_start_depth() == pytest.approx(depth, rel=1e-12)
-    x1, x2 = 0.7, 1.0                       # the middle of the chute
+    # the lower chute, where the water has fallen far enough to reach the
+    # uniform flow's speed (at the hc reading from about 0.85 m below
+    # the crest; higher up the warm start's speed is the frictionless one)
+    x1, x2 = g.toe[0] - 0.35, g.toe[0] - 0.05
     on = (water.x >= x1) & (water.x < x2)
     normal = (water.y[on] - g.pseudo_bottom(water.x[on]))*np.cos(a)
     moving = normal >= 0
@@ -385,7 +442,7 @@ def test_warm_start_layer_carries_q(film, alpha):
 def test_viscous_warm_start_film_must_fit_the_air_band(tmp_path):
     proc = sphreaer('run', 'cheng_spillway', '-d', tmp_path/'out',
                     '--warm-start-film', 'viscous', '--alpha', '1.0',
-                    timeout=120)
+                    '--air-band', '0.12', timeout=120)
     assert proc.returncode == 2, proc.stderr
     last = proc.stderr.strip().splitlines()[-1]
     assert '--air-band' in last and 'viscous' in last

@@ -63,20 +63,33 @@ def test_tables_are_written(tmp_path):
     assert '%.2f' % (rec['wall_time']/rec['t_end']/3600) in b[4]
 
 
-def test_cost_study_baseline_is_the_preregistered_5s_run():
-    """ChengCost's baseline is the run of the pre-registered 5 s record
-    (the same options, end and window), so that the record prices it."""
+def test_cost_study_baseline_is_the_preregistered_3s_run():
+    """ChengCost's baseline is the run of the pre-registered steady 3 s
+    record (the same options, end and window, at the scene's default
+    reading, which is that record's q), so that the record prices it."""
     sys.path.insert(0, HERE)
     from test_validation_record import PREREGISTERED
+    from sphreaer_pysph.examples.cheng_spillway import ChengScene
     options, t_end, t_from = PREREGISTERED[
-        'cheng_dp008_viscous_film_dynamic_walls_5s.json']
+        'cheng_dp008_q0168_viscous_film_dynamic_walls_3s.json']
     study = accuracy_cost.ChengCost
     assert study.levers[study.reference] == {}
     assert study.baseline['dp'] == 0.008
     for key in ('wall_pressure', 'warm_start_film'):
         assert study.baseline[key] == options[key]
+    assert 'q' not in study.baseline and 'reading' not in study.baseline
+    reading = ChengScene.readings[ChengScene.default_reading]
+    assert reading['q'] == options['q']
+    with open(os.path.join(HERE, '..', 'docs', 'validation',
+                           'cheng_dp008_q0168_viscous_film_dynamic_walls_'
+                           '3s.json')) as f:
+        rec = json.load(f)['parameters']
+    assert (reading['tank_depth'], reading['air_band']) == \
+        (rec['tank_depth'], rec['air_band'])
     assert (study.tf, study.average_from) == (t_end, t_from)
     # alpha = 0.1 and no separate air alpha: the scene's defaults
     assert 'alpha' not in study.baseline and options['alpha'] == 0.1
     assert options['alpha_air'] is None
     assert '--sigma-K 500' in study.fixed
+    # the lever doubles the duct
+    assert study.levers['deep_air']['air_band'] == 2*reading['air_band']

@@ -1,9 +1,11 @@
 """Issue 4's full-size check: the Cheng case at the paper's resolution
 (dp = 0.004) against Table 4 and Table 5.
 
-Opt-in (``pytest -m validation``): about 4.7 hours of this project's
-2-core machine per second of flow (docs/performance.md), so about a day
-for the 5 s it runs. The run goes to
+Opt-in (``pytest -m validation``): at the scene's default reading of
+Table 2's q (0.168 m^2/s, docs/scenes.md), 35,901 particles at dp =
+0.004, estimated at 6-7 hours of this project's 2-core machine per second
+of flow (item 12's dp = 0.008 run scaled by its 3.6 times the particles
+and twice the steps; not measured), so about a day for the 3 s it runs. The run goes to
 ``$SPHREAER_VALIDATION_DIR`` (default ``validation_runs/`` in the checkout)
 with ``--continue``, so an interrupted run resumes where its last output
 left it. Whatever it gives, its ``results.json`` is written to
@@ -30,12 +32,13 @@ RECORD = os.path.join(ROOT, 'docs', 'validation',
 
 #: The options of the validation run: the paper's resolution and model,
 #: with the readings docs/validation.md gives for each choice; from the
-#: viscous warm start, the first that gave a flow steady at q (item 7
-#: there), and 5 s long, because that film takes 2.3-2.7 s over the chute
-#: and the DO profile must settle before the window.
+#: viscous warm start at the hc reading, the options of the first steady
+#: two-phase flow (item 12 there, dp = 0.008: steady from about 2 s), 3 s
+#: long and averaged over 2.6-3.0 s as that record. (Until stop 22: the
+#: printed q, 5 s, averaged over 4.2-5.0 s; never run.)
 VALIDATION_ARGS = [
-    'cheng_spillway', '--dp', '0.004', '--tf', '5.0',
-    '--output-interval', '0.02', '--average-from', '4.2',
+    'cheng_spillway', '--dp', '0.004', '--tf', '3.0',
+    '--output-interval', '0.02', '--average-from', '2.6',
     '--sigma-K', '500', '--warm-start-film', 'viscous', '--openmp',
     '--continue']
 

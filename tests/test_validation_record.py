@@ -85,6 +85,10 @@ def test_record_command_reproduces_its_parameters(path):
     if '--warm-start-film' not in args:
         args += ['--warm-start-film',
                  rec['parameters'].get('warm_start_film', 'skimming')]
+    # and Table 2's q: as printed, until stop 22 made the hc reading
+    # Cheng's default (the records of that reading give all three options)
+    if rec['case'] == 'cheng' and '--reading' not in args:
+        args += ['--reading', rec['parameters'].get('reading', 'printed')]
     app = scene()
     app.args = args
     app._parse_command_line(force=True)
@@ -104,7 +108,8 @@ def test_record_command_reproduces_its_parameters(path):
     assert now['wall_relaxation'] == rec['parameters'].get('wall_relaxation')
     for key in ('dp', 'c0_water', 'c_air', 'background_pressure', 'alpha',
                 'theta', 'water_continuity', 'pressure_form', 'q',
-                'air_band', 'warm_start', 'Cs', 'Cu', 'schmidt_K'):
+                'tank_depth', 'air_band', 'warm_start', 'Cs', 'Cu',
+                'schmidt_K'):
         assert now[key] == pytest.approx(rec['parameters'][key]) \
             if isinstance(now[key], float) else \
             now[key] == rec['parameters'][key], key
