@@ -238,7 +238,12 @@ def _preregistered_record(name):
     '4.2-5.0 s: crest -1.1 %, outflow -42.8 % of q; with the walls held at '
     "the fluid's density the film stalls as item 8's did: 0.44-0.55 q "
     'over each 0.4 s window of 2.4-4.0 s, the lower chute storing the rest '
-    '(docs/validation.md, item 10)'}))
+    '(docs/validation.md, item 10)',
+    'cheng_dp008_viscous_film_relaxed_walls_short_floor_4s.json': 'measured '
+    'over 3.2-4.0 s: crest +0.55 %, outflow -44.6 % of q; with 0.06 m of '
+    "floor past the toe the film stalls as item 10's did: 0.56, 0.42, 0.54, "
+    '0.59 q over each 0.4 s window of 2.4-4.0 s, the chute storing +10.5 '
+    'kg/m (docs/validation.md, item 13)'}))
 def test_preregistered_record_reaches_q(name):
     """Averaged over the record's window (the last 20 % of the run): the
     discharge over the crest and the outflow within 5 % of q, both phases'
@@ -264,7 +269,10 @@ def test_preregistered_record_reaches_q(name):
     'falling from point 3 (docs/validation.md, item 7)',
     'cheng_dp008_viscous_film_relaxed_walls_5s.json': 'measured over '
     '4.2-5.0 s: DO at points 2-7 4.22 4.72 5.13 5.57 5.59 4.81 mg/L, '
-    'falling at point 7 (docs/validation.md, item 10)'}))
+    'falling at point 7 (docs/validation.md, item 10)',
+    'cheng_dp008_viscous_film_relaxed_walls_short_floor_4s.json': 'measured '
+    'over 3.2-4.0 s: DO at points 2-7 4.25 4.69 5.15 5.31 4.76 4.29 mg/L, '
+    'falling from point 6 (docs/validation.md, item 13)'}))
 def test_preregistered_record_do_rises_down_the_chute(name):
     """Over the same window the time-averaged DO does not fall from point
     2 to point 7 (as in Table 4's experiment)."""

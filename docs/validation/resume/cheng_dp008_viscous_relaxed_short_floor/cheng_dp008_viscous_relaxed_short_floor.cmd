@@ -1,2 +1,0 @@
-# item 13 of docs/validation.md (pre-registered, stop 19): item 10's command with 0.06 m of floor past the toe, from t = 0
-cd /work/main && OMP_NUM_THREADS=2 OMP_WAIT_POLICY=passive .venv/bin/sphreaer run cheng_spillway --dp 0.008 --tf 4.0 --output-interval 0.02 --average-from 3.2 --sigma-K 500 --warm-start-film viscous --wall-pressure dynamic --wall-relaxation 0.005 --reading printed --downstream-length 0.06 --openmp --continue -d /work/runs/cheng_dp008_viscous_relaxed_short_floor >> /work/runs/cheng_dp008_viscous_relaxed_short_floor.log 2>&1
