@@ -80,6 +80,8 @@ def test_unwritable_output_folder(tmp_path):
 
 
 def _cheng(args):
+    """The Cheng scene configured from the command line ``args``, as
+    PySPH's Application does before it builds particles and equations."""
     from sphreaer_pysph.examples.cheng_spillway import ChengScene
     app = ChengScene()
     app.args = args
@@ -122,13 +124,7 @@ def test_inflow_buffer_feeds_q(dp, reading, q):
     """The water buffer moves at U = q/(rows dp), so that its particles
     (rho0 dp^2 each) feed exactly rho0 q, at either reading of Table 2's
     q; its rows are those the scene builds."""
-    from sphreaer_pysph.examples.cheng_spillway import ChengScene
-    app = ChengScene()
-    app.args = ['--dp', str(dp), '--reading', reading]
-    app._parse_command_line(force=True)
-    app.scheme.consume_user_options(app.options)
-    app.consume_user_options()
-    app.configure_scheme()
+    app = _cheng(['--dp', str(dp), '--reading', reading])
     inlet = [pa for pa in app.create_particles() if pa.name == 'inlet'][0]
     rows = len(np.unique(np.round(inlet.y/dp, 6)))
     assert rows == app.inflow_rows
@@ -148,15 +144,9 @@ def test_downstream_length_moves_the_floor_end_and_the_outflow(length,
     results.json's parameters carry the length. (0.06 m is item 13's
     floor, at the printed q: the hc reading's 0.15 m air band meets the
     floor 0.075 m past the toe.)"""
-    from sphreaer_pysph.examples.cheng_spillway import ChengScene
     dp = 0.008
-    app = ChengScene()
-    app.args = ['--dp', str(dp), '--reading', reading] + (
-        [] if length is None else ['--downstream-length', str(length)])
-    app._parse_command_line(force=True)
-    app.scheme.consume_user_options(app.options)
-    app.consume_user_options()
-    app.configure_scheme()
+    app = _cheng(['--dp', str(dp), '--reading', reading] + (
+        [] if length is None else ['--downstream-length', str(length)]))
     g = app.geometry
     expected = 0.2 if length is None else length     # ChengSpillway's default
     assert g.x_end - g.toe[0] == pytest.approx(expected, abs=1e-12)
@@ -327,14 +317,8 @@ def test_output_files_hold_the_rates_a_restart_needs(cheng_run, tmp_path):
     before, is still accepted and the rates are re-evaluated."""
     import h5py
     from pysph.solver.utils import load as load_file
-    from sphreaer_pysph.examples.cheng_spillway import ChengScene
     src = get_files(str(cheng_run))[1]
-    app = ChengScene()
-    app.args = ['--dp', '0.008']
-    app._parse_command_line(force=True)
-    app.scheme.consume_user_options(app.options)
-    app.consume_user_options()
-    app.configure_scheme()
+    app = _cheng(['--dp', '0.008'])
     arrays = list(load_file(src)['arrays'].values())
     assert app.scheme.stores_rates(arrays)
     old = tmp_path/'old.hdf5'
@@ -404,15 +388,9 @@ def test_warm_start_layer_carries_q(film, alpha, reading):
     pseudo-bottom is the skimming flow's (f = 0.2) or the laminar film's
     with nu = alpha h c0/8, and it carries q (the water's mass flux through
     the middle of the chute, to the lattice's rounding of the depth)."""
-    from sphreaer_pysph.examples.cheng_spillway import ChengScene
     dp = 0.006
-    app = ChengScene()
-    app.args = ['--dp', str(dp), '--warm-start-film', film,
-                '--alpha', str(alpha), '--reading', reading]
-    app._parse_command_line(force=True)
-    app.scheme.consume_user_options(app.options)
-    app.consume_user_options()
-    app.configure_scheme()
+    app = _cheng(['--dp', str(dp), '--warm-start-film', film,
+                  '--alpha', str(alpha), '--reading', reading])
     water = [pa for pa in app.create_particles() if pa.name == 'water'][0]
     g, q = app.geometry, app.q
     a = np.radians(g.chute_angle)
