@@ -8,7 +8,8 @@ of flow (item 12's dp = 0.008 run scaled by its 3.6 times the particles
 and twice the steps; not measured), so about a day for the 3 s it runs.
 The run goes to ``$SPHREAER_VALIDATION_DIR`` (default
 ``validation_runs/`` in the checkout) with ``--continue``, so an
-interrupted run resumes where its last output left it. Whatever it gives, its ``results.json`` is written to
+interrupted run resumes where its last output left it. Whatever it
+gives, its ``results.json`` is written to
 ``docs/validation/cheng_dp004_validation.json`` *before* the asserts, and
 ``tests/test_validation_record.py`` then checks in CI that the record is
 consistent and that its command reproduces its parameters.

@@ -272,7 +272,7 @@ def test_preregistered_record_reaches_q(name):
     'falling at point 7 (docs/validation.md, item 10)',
     'cheng_dp008_viscous_film_relaxed_walls_short_floor_4s.json': 'measured '
     'over 3.2-4.0 s: DO at points 2-7 4.25 4.69 5.15 5.31 4.76 4.29 mg/L, '
-    'falling from point 6 (docs/validation.md, item 13)'}))
+    'falling after point 5 (docs/validation.md, item 13)'}))
 def test_preregistered_record_do_rises_down_the_chute(name):
     """Over the same window the time-averaged DO does not fall from point
     2 to point 7 (as in Table 4's experiment)."""
