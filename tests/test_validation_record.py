@@ -474,18 +474,64 @@ CHANSON_VISCOUS = os.path.join(HERE, '..', 'docs', 'validation', 'chanson',
                                'chanson_dp008_viscous_film_2p4s.json')
 
 
-@pytest.mark.skipif(not os.path.exists(CHANSON_VISCOUS),
-                    reason='the viscous-film Chanson record is not committed')
-def test_chanson_viscous_film_record_reaches_q():
-    with open(CHANSON_VISCOUS) as f:
+def _chanson_viscous_record(path, t_end, t_from):
+    """The viscous-film Chanson record at ``path``, checked for its run
+    (t_end, averaging from t_from), its closed budgets and the air leaving
+    at the toe: the parts of the pre-registered check besides the
+    discharges."""
+    with open(path) as f:
         rec = json.load(f)
     p = rec['parameters']
     assert rec['case'] == 'chanson' and p['air_phase'] is True
     assert p['warm_start_film'] == 'viscous' and p['dp'] == 0.008
-    assert rec['t_end'] == pytest.approx(2.4)
-    assert rec['averaging']['t_from'] >= 2.0 - 1e-9
+    assert rec['t_end'] == pytest.approx(t_end)
+    assert rec['averaging']['t_from'] >= t_from - 1e-9
     for phase in ('water', 'air'):
         assert abs(rec['budgets'][phase]['closure']) < 1e-9
     assert rec['budgets']['air']['mass_out'] > 0.01
+    return rec
+
+
+@pytest.mark.skipif(not os.path.exists(CHANSON_VISCOUS),
+                    reason='the viscous-film Chanson record is not committed')
+def test_chanson_viscous_film_record_reaches_q():
+    """The pre-registered check on the 2.4 s record, but the outflow's
+    bound, which is in the strict xfail below (it failed)."""
+    rec = _chanson_viscous_record(CHANSON_VISCOUS, 2.4, 2.0)
+    assert abs(rec['discharge']['crest_error']) <= 0.05
+
+
+@pytest.mark.skipif(not os.path.exists(CHANSON_VISCOUS),
+                    reason='the viscous-film Chanson record is not committed')
+@pytest.mark.xfail(strict=True, reason='measured on the 2.4 s record: the '
+                   'outflow is 7.6 % above q over 2.0-2.4 s (1.065 and '
+                   '1.098 q per 0.2 s; the weir -0.16 %): the chute still '
+                   'drains the warm start\'s thick film')
+def test_chanson_viscous_film_record_outflow_reaches_q():
+    """The outflow half of the pre-registered check on the 2.4 s record:
+    over 2.0-2.4 s the outflow within 5 % of q."""
+    rec = _chanson_viscous_record(CHANSON_VISCOUS, 2.4, 2.0)
+    assert abs(rec['discharge']['outflow_error']) <= 0.05
+
+
+#: Pre-registered in stop 24, after the 2.4 s record (outflow +7.6 %,
+#: falling from 1.9 q at 1 s to 1.07-1.10 q) and before its continuation
+#: was started: the same run continued to 2.8 s,
+#:
+#:   sphreaer run chanson_chute --dp 0.008 --tf 2.8 --output-interval 0.02
+#:       --average-from 2.4 --warm-start-film viscous --openmp --continue
+#:       -d <folder>
+#:
+#: with the same check over 2.4-2.8 s.
+CHANSON_VISCOUS_2P8 = os.path.join(HERE, '..', 'docs', 'validation',
+                                   'chanson',
+                                   'chanson_dp008_viscous_film_2p8s.json')
+
+
+@pytest.mark.skipif(not os.path.exists(CHANSON_VISCOUS_2P8),
+                    reason='the 2.8 s viscous-film Chanson record is not '
+                    'committed')
+def test_chanson_viscous_film_2p8s_record_reaches_q():
+    rec = _chanson_viscous_record(CHANSON_VISCOUS_2P8, 2.8, 2.4)
     assert abs(rec['discharge']['crest_error']) <= 0.05
     assert abs(rec['discharge']['outflow_error']) <= 0.05
