@@ -531,7 +531,43 @@ CHANSON_VISCOUS_2P8 = os.path.join(HERE, '..', 'docs', 'validation',
 @pytest.mark.skipif(not os.path.exists(CHANSON_VISCOUS_2P8),
                     reason='the 2.8 s viscous-film Chanson record is not '
                     'committed')
+def test_chanson_viscous_film_2p8s_record():
+    """The pre-registered check on the 2.8 s record but the discharges,
+    which are in the strict xfail below (both failed)."""
+    _chanson_viscous_record(CHANSON_VISCOUS_2P8, 2.8, 2.4)
+
+
+@pytest.mark.skipif(not os.path.exists(CHANSON_VISCOUS_2P8),
+                    reason='the 2.8 s viscous-film Chanson record is not '
+                    'committed')
+@pytest.mark.xfail(strict=True, reason='measured on the 2.8 s record, over '
+                   '2.4-2.8 s: the weir 7.3 % below q, the outflow 7.3 % '
+                   'above (1.096 and 1.065 q per 0.2 s): the chute still '
+                   'drains while the reservoir fills')
 def test_chanson_viscous_film_2p8s_record_reaches_q():
     rec = _chanson_viscous_record(CHANSON_VISCOUS_2P8, 2.8, 2.4)
+    assert abs(rec['discharge']['crest_error']) <= 0.05
+    assert abs(rec['discharge']['outflow_error']) <= 0.05
+
+
+#: Pre-registered in stop 24, after the 2.8 s record (weir -7.3 %, outflow
+#: +7.3 %) and before its continuation was started: the same run
+#: continued to 3.6 s,
+#:
+#:   sphreaer run chanson_chute --dp 0.008 --tf 3.6 --output-interval 0.02
+#:       --average-from 3.2 --warm-start-film viscous --openmp --continue
+#:       -d <folder>
+#:
+#: with the same check over 3.2-3.6 s.
+CHANSON_VISCOUS_3P6 = os.path.join(HERE, '..', 'docs', 'validation',
+                                   'chanson',
+                                   'chanson_dp008_viscous_film_3p6s.json')
+
+
+@pytest.mark.skipif(not os.path.exists(CHANSON_VISCOUS_3P6),
+                    reason='the 3.6 s viscous-film Chanson record is not '
+                    'committed')
+def test_chanson_viscous_film_3p6s_record_reaches_q():
+    rec = _chanson_viscous_record(CHANSON_VISCOUS_3P6, 3.6, 3.2)
     assert abs(rec['discharge']['crest_error']) <= 0.05
     assert abs(rec['discharge']['outflow_error']) <= 0.05
