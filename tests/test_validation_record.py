@@ -514,60 +514,50 @@ def test_chanson_viscous_film_record_outflow_reaches_q():
     assert abs(rec['discharge']['outflow_error']) <= 0.05
 
 
-#: Pre-registered in stop 24, after the 2.4 s record (outflow +7.6 %,
-#: falling from 1.9 q at 1 s to 1.07-1.10 q) and before its continuation
-#: was started: the same run continued to 2.8 s,
+#: The same run continued, each continuation pre-registered in stop 24
+#: after the record before it and before the continuation was started,
+#: with the same check over its last 0.4 s:
 #:
-#:   sphreaer run chanson_chute --dp 0.008 --tf 2.8 --output-interval 0.02
-#:       --average-from 2.4 --warm-start-film viscous --openmp --continue
-#:       -d <folder>
+#: * to 2.8 s, after the 2.4 s record (outflow +7.6 %, falling from 1.9 q
+#:   at 1 s to 1.07-1.10 q);
+#: * to 3.6 s, after the 2.8 s record (weir -7.3 %, outflow +7.3 %);
 #:
-#: with the same check over 2.4-2.8 s.
-CHANSON_VISCOUS_2P8 = os.path.join(HERE, '..', 'docs', 'validation',
-                                   'chanson',
-                                   'chanson_dp008_viscous_film_2p8s.json')
-
-
-@pytest.mark.skipif(not os.path.exists(CHANSON_VISCOUS_2P8),
-                    reason='the 2.8 s viscous-film Chanson record is not '
-                    'committed')
-def test_chanson_viscous_film_2p8s_record():
-    """The pre-registered check on the 2.8 s record but the discharges,
-    which are in the strict xfail below (both failed)."""
-    _chanson_viscous_record(CHANSON_VISCOUS_2P8, 2.8, 2.4)
-
-
-@pytest.mark.skipif(not os.path.exists(CHANSON_VISCOUS_2P8),
-                    reason='the 2.8 s viscous-film Chanson record is not '
-                    'committed')
-@pytest.mark.xfail(strict=True, reason='measured on the 2.8 s record, over '
-                   '2.4-2.8 s: the weir 7.3 % below q, the outflow 7.3 % '
-                   'above (1.096 and 1.065 q per 0.2 s): the chute still '
-                   'drains while the reservoir fills')
-def test_chanson_viscous_film_2p8s_record_reaches_q():
-    rec = _chanson_viscous_record(CHANSON_VISCOUS_2P8, 2.8, 2.4)
-    assert abs(rec['discharge']['crest_error']) <= 0.05
-    assert abs(rec['discharge']['outflow_error']) <= 0.05
-
-
-#: Pre-registered in stop 24, after the 2.8 s record (weir -7.3 %, outflow
-#: +7.3 %) and before its continuation was started: the same run
-#: continued to 3.6 s,
+#:   sphreaer run chanson_chute --dp 0.008 --tf T --output-interval 0.02
+#:       --average-from T_FROM --warm-start-film viscous --openmp
+#:       --continue -d <folder>
 #:
-#:   sphreaer run chanson_chute --dp 0.008 --tf 3.6 --output-interval 0.02
-#:       --average-from 3.2 --warm-start-film viscous --openmp --continue
-#:       -d <folder>
-#:
-#: with the same check over 3.2-3.6 s.
-CHANSON_VISCOUS_3P6 = os.path.join(HERE, '..', 'docs', 'validation',
-                                   'chanson',
-                                   'chanson_dp008_viscous_film_3p6s.json')
+#: file name -> (T, T_FROM).
+CHANSON_VISCOUS_CONTINUED = {
+    'chanson_dp008_viscous_film_2p8s.json': (2.8, 2.4),
+    'chanson_dp008_viscous_film_3p6s.json': (3.6, 3.2),
+}
+
+#: The continuations whose discharges failed the check: the measured
+#: numbers.
+CHANSON_VISCOUS_CONTINUED_FAILED = {
+    'chanson_dp008_viscous_film_2p8s.json': 'measured over 2.4-2.8 s: the '
+    'weir 7.3 % below q, the outflow 7.3 % above (1.096 and 1.065 q per '
+    '0.2 s): the chute still drains while the reservoir fills',
+}
 
 
-@pytest.mark.skipif(not os.path.exists(CHANSON_VISCOUS_3P6),
-                    reason='the 3.6 s viscous-film Chanson record is not '
-                    'committed')
-def test_chanson_viscous_film_3p6s_record_reaches_q():
-    rec = _chanson_viscous_record(CHANSON_VISCOUS_3P6, 3.6, 3.2)
+def _chanson_viscous_continued(name):
+    path = os.path.join(HERE, '..', 'docs', 'validation', 'chanson', name)
+    if not os.path.exists(path):
+        pytest.skip('%s is not committed (the run has not finished)' % name)
+    return _chanson_viscous_record(path, *CHANSON_VISCOUS_CONTINUED[name])
+
+
+@pytest.mark.parametrize('name', sorted(CHANSON_VISCOUS_CONTINUED))
+def test_chanson_viscous_film_continued_record(name):
+    """The check on a continuation but its discharges, which are in the
+    test below."""
+    _chanson_viscous_continued(name)
+
+
+@pytest.mark.parametrize('name', _preregistered_params(
+    CHANSON_VISCOUS_CONTINUED_FAILED, sorted(CHANSON_VISCOUS_CONTINUED)))
+def test_chanson_viscous_film_continued_record_reaches_q(name):
+    rec = _chanson_viscous_continued(name)
     assert abs(rec['discharge']['crest_error']) <= 0.05
     assert abs(rec['discharge']['outflow_error']) <= 0.05
