@@ -521,6 +521,9 @@ def test_chanson_viscous_film_record_outflow_reaches_q():
 #: * to 2.8 s, after the 2.4 s record (outflow +7.6 %, falling from 1.9 q
 #:   at 1 s to 1.07-1.10 q);
 #: * to 3.6 s, after the 2.8 s record (weir -7.3 %, outflow +7.3 %);
+#: * to 4.4 s (stop 25), after the 3.6 s record (weir -5.8 %, outflow
+#:   -1.6 %; the water upstream of the crest section rising at 0.050 q
+#:   over 3.2-3.6 s: the reservoir still fills);
 #:
 #:   sphreaer run chanson_chute --dp 0.008 --tf T --output-interval 0.02
 #:       --average-from T_FROM --warm-start-film viscous --openmp
@@ -530,6 +533,7 @@ def test_chanson_viscous_film_record_outflow_reaches_q():
 CHANSON_VISCOUS_CONTINUED = {
     'chanson_dp008_viscous_film_2p8s.json': (2.8, 2.4),
     'chanson_dp008_viscous_film_3p6s.json': (3.6, 3.2),
+    'chanson_dp008_viscous_film_4p4s.json': (4.4, 4.0),
 }
 
 #: The continuations whose discharges failed the check: the measured
@@ -538,6 +542,9 @@ CHANSON_VISCOUS_CONTINUED_FAILED = {
     'chanson_dp008_viscous_film_2p8s.json': 'measured over 2.4-2.8 s: the '
     'weir 7.3 % below q, the outflow 7.3 % above (1.096 and 1.065 q per '
     '0.2 s): the chute still drains while the reservoir fills',
+    'chanson_dp008_viscous_film_3p6s.json': 'measured over 3.2-3.6 s: the '
+    'weir 5.8 % below q, the outflow 1.6 % below (0.953 and 1.028 q per '
+    '0.2 s): the outflow is within 5 %, the weir is not',
 }
 
 

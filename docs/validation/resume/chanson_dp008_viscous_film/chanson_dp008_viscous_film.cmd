@@ -1,2 +1,0 @@
-# pre-registered in stop 14 (tests/test_validation_record.py, CHANSON_VISCOUS); started in stop 23; records at 2.4 s and 2.8 s (stop 24); continued to 3.6 s (pre-registered stop 24, CHANSON_VISCOUS_CONTINUED)
-cd /work/main && OMP_NUM_THREADS=2 OMP_WAIT_POLICY=passive .venv/bin/sphreaer run chanson_chute --dp 0.008 --tf 3.6 --output-interval 0.02 --average-from 3.2 --warm-start-film viscous --openmp --continue -d /work/runs/chanson_dp008_viscous_film >> /work/runs/chanson_dp008_viscous_film.log 2>&1
