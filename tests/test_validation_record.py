@@ -545,6 +545,10 @@ CHANSON_VISCOUS_CONTINUED_FAILED = {
     'chanson_dp008_viscous_film_3p6s.json': 'measured over 3.2-3.6 s: the '
     'weir 5.8 % below q, the outflow 1.6 % below (0.953 and 1.028 q per '
     '0.2 s): the outflow is within 5 %, the weir is not',
+    'chanson_dp008_viscous_film_4p4s.json': 'measured over 4.0-4.4 s: the '
+    'weir 4.0 % below q, the outflow 5.8 % below (0.931 and 0.962 q per '
+    '0.2 s): the weir is within 5 %, the outflow is not; the chute and '
+    'the reservoir still store water (0.03 q each)',
 }
 
 
