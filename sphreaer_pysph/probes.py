@@ -122,6 +122,35 @@ def section_discharge(arrays, x_section, width, names=WATER_ARRAYS):
     return q/width
 
 
+def water_upstream(arrays, x_section, names=WATER_ARRAYS):
+    """Mass per unit width (kg/m) of the water upstream of (x <) the
+    vertical section at ``x_section``."""
+    mass = 0.0
+    for name in names:
+        pa = arrays.get(name)
+        if pa is None or pa.get_number_of_particles() == 0:
+            continue
+        mass += float(np.sum(pa.get('m')[pa.get('x') < x_section]))
+    return mass
+
+
+def discharge_from_storage(t, mass_in, mass_upstream, rho0):
+    """Discharge per unit width (m^2/s) through a section by conservation
+    of the water upstream of it: the least-squares slope over ``t`` of the
+    mass fed (kg/m, cumulative) minus the mass stored upstream, over rho0.
+
+    The inflow feeds whole columns of particles, so the stored mass alone
+    jumps by a column (about 1 kg/m in the scenes) at each feed; the
+    difference does not, and its slope is the flux through the section
+    whether or not the reservoir is steady. Where it agrees with the
+    section's flux (``section_discharge``) the latter is unbiased; where
+    both fall short of the inflow the water upstream is still rising."""
+    t = np.asarray(t, dtype=float)
+    passed = np.asarray(mass_in, dtype=float) - \
+        np.asarray(mass_upstream, dtype=float)
+    return float(np.polyfit(t, passed, 1)[0])/rho0
+
+
 def averaging_window(times, average_from=None, fraction=0.4, t_start=None):
     """Indices of the output times used for the time averages: those at or
     after ``average_from``, or the last ``fraction`` of the run from

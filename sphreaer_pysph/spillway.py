@@ -882,6 +882,20 @@ class SpillwayScene(Application):
             out['outflow'] = float(np.polyfit(t, m, 1)[0] /
                                    self.scheme.rho0_water)
             out['outflow_error'] = out['outflow']/self.q - 1.0
+        if len(window) >= 3 and h:
+            # the crest's flux again, by conservation of the water
+            # upstream of it: tells a filling reservoir from a biased probe
+            ht = np.array([r['t'] for r in h])
+            fed = np.array([r['mass_in']['water'] -
+                            r.get('mass_back', {}).get('water', 0.0)
+                            for r in h])
+            tw = times[window]
+            out['crest_from_storage'] = probes.discharge_from_storage(
+                tw, np.interp(tw, ht, fed),
+                [probes.water_upstream(arrays[i], x_crest) for i in window],
+                self.scheme.rho0_water)
+            out['crest_from_storage_error'] = \
+                out['crest_from_storage']/self.q - 1.0
         return out
 
     def crest_section(self):

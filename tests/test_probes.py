@@ -58,6 +58,31 @@ def test_section_discharge_of_a_uniform_flow():
     assert q == pytest.approx(1.5*0.1, rel=1e-12)
 
 
+def test_water_upstream_of_a_section():
+    arrays = _two_layers()
+    # columns at x = 0.005, 0.015, ...: 20 of them below x = 0.2, each of
+    # 10 water particles of 1000 dp^2
+    assert probes.water_upstream(arrays, 0.2) == \
+        pytest.approx(20*10*1000*0.01**2, rel=1e-12)
+    assert probes.water_upstream(arrays, -1.0) == 0.0
+
+
+def test_discharge_from_storage_of_a_filling_reservoir():
+    """A reservoir fed q_in in whole columns of particles that passes q_c
+    < q_in over its crest: the stored mass jumps by a column at each feed,
+    its slope is q_in - q_c only on average, and the mass fed minus the
+    mass stored gives q_c exactly."""
+    rho0, q_in, q_c, column = 1000.0, 0.058, 0.054, 1.0   # column: kg/m
+    t = np.linspace(3.2, 3.6, 21)
+    fed = column*np.floor(rho0*q_in*t/column)
+    stored = 95.0 + fed - rho0*q_c*(t - 3.2)
+    q = probes.discharge_from_storage(t, fed, stored, rho0)
+    assert q == pytest.approx(q_c, rel=1e-12)
+    # the stored mass's own slope misses the filling rate by the columns
+    naive = q_in - np.polyfit(t, stored, 1)[0]/rho0
+    assert abs(naive - q_c) > 1e-4
+
+
 def test_clear_water_depth_and_inception():
     y = np.linspace(0.0, 0.1, 1001)
     clear = np.where(y < 0.04, 0.0, 1.0)

@@ -178,7 +178,7 @@ def cheng_run(tmp_path_factory):
     out = tmp_path_factory.mktemp('cheng')
     # the scene's defaults (the hc reading of Table 2's q), coarse
     proc = sphreaer('run', 'cheng_spillway', '--dp', '0.008', '--tf',
-                    '0.006', '--output-interval', '0.002', '-q', '-d', out)
+                    '0.006', '--output-interval', '0.001', '-q', '-d', out)
     assert proc.returncode == 0, proc.stderr[-3000:]
     return out
 
@@ -209,6 +209,33 @@ def test_cheng_short_run_writes_results(cheng_run):
     assert res['discharge']['q'] == 0.168
     for png in ('snapshot.png', 'do_profile.png'):
         assert (cheng_run/png).stat().st_size > 1000
+
+
+def test_crest_discharge_from_storage(cheng_run):
+    """results.json's crest_from_storage is the slope over the averaging
+    window of the water fed (flow_budget.json) minus the water upstream of
+    the crest section (the output files), over rho0: recomputed here with
+    numpy from the files. (6 ms is too short for it to resolve the
+    crest's flux: whole particles cross the section.)"""
+    res = json.loads((cheng_run/'results.json').read_text())
+    h = json.loads((cheng_run/'flow_budget.json').read_text())['history']
+    ht = np.array([r['t'] for r in h])
+    fed = np.array([r['mass_in']['water'] - r['mass_back']['water']
+                    for r in h])
+    t, up = [], []
+    for f in get_files(str(cheng_run)):
+        d = load(f)
+        if d['solver_data']['t'] >= res['averaging']['t_from'] - 1e-12:
+            w = d['arrays']['water']
+            x, m = w.get('x').copy(), w.get('m').copy()
+            t.append(d['solver_data']['t'])
+            up.append(m[x < res['discharge']['x_crest']].sum())
+    assert len(t) == res['averaging']['samples'] >= 3
+    slope = np.polyfit(t, np.interp(t, ht, fed) - np.array(up), 1)[0]
+    d = res['discharge']
+    assert d['crest_from_storage'] == pytest.approx(slope/1000.0, abs=1e-12)
+    assert d['crest_from_storage_error'] == pytest.approx(
+        d['crest_from_storage']/0.168 - 1.0, abs=1e-12)
 
 
 def test_cheng_do_bounded_and_phases_kept(cheng_run):
@@ -273,7 +300,7 @@ def test_restart_continues_the_budgets(cheng_run, tmp_path):
           abs(load(f)['solver_data']['t'] - 0.004) < 1e-9][0]
     out = tmp_path/'resumed'
     proc = sphreaer('run', 'cheng_spillway', '--dp', '0.008', '--tf',
-                    '0.006', '--output-interval', '0.002', '-q', '-d', out,
+                    '0.006', '--output-interval', '0.001', '-q', '-d', out,
                     '--restart-file', at)
     assert proc.returncode == 0, proc.stderr[-3000:]
     resumed = json.loads((out/'results.json').read_text())
@@ -298,7 +325,7 @@ def test_continue_an_interrupted_run(cheng_run, tmp_path):
     straight = json.loads((cheng_run/'results.json').read_text())
     out = tmp_path/'broken'
     args = ['run', 'cheng_spillway', '--dp', '0.008', '--tf', '0.006',
-            '--output-interval', '0.002', '-q', '-d', out]
+            '--output-interval', '0.001', '-q', '-d', out]
     proc = sphreaer(*(args + ['--max-steps', '700']))
     assert proc.returncode == 0, proc.stderr[-3000:]
     proc = sphreaer(*(args + ['--continue']))
