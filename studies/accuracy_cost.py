@@ -41,8 +41,14 @@ film stalls; it was never run. The levers, each against that baseline:
   14), so only the two-level Verlet remains.
 
 The sigma of eq. (20) is Banerjee's Schmidt number (``--sigma-K 500``) in
-every case, and theta the paper's 0.2: the study prices the levers, it
-does not fit (docs/validation.md says what is fitted, on what).
+every case, and theta 0.6691, fitted in stop 19 on r'' of item 11's 2 s
+run (docs/validation.md item 11) and not refitted per case: the study
+prices the levers at the model's best DO, it does not fit. (Until stop 25
+theta was the paper's 0.2, at which every case's DO is about half the
+experiment's, item 9, so the rows would not tell the levers apart.) With
+that theta the baseline case is the run of the pre-registered record of
+item 12, the same command: its row is that record's (``recorded``), and
+the study does not run it again.
 """
 import json
 import os
@@ -72,7 +78,12 @@ class ChengCost(Problem):
     #: cores automan reserves per case (each case runs on one thread)
     n_core = 1
     #: the options of every case
-    fixed = '--sigma-K 500'
+    fixed = '--sigma-K 500 --theta 0.6691'
+    #: case name -> the committed record of a run of that case's command,
+    #: which is its row (tests/test_study.py checks the command)
+    recorded = {'dp0.008': os.path.join(
+        ROOT, 'docs', 'validation',
+        'cheng_dp008_q0168_viscous_film_dynamic_walls_3s.json')}
     #: the baseline's own options (the levers change them)
     baseline = dict(dp=0.008, warm_start_film='viscous',
                     wall_pressure='dynamic')
@@ -101,20 +112,43 @@ class ChengCost(Problem):
                     self.average_from))
         self.cases = []
         for name, options in self.levers.items():
+            if name in self.recorded:
+                continue
             params = dict(self.baseline)
             params.update(options)
             self.cases.append(Simulation(
                 root=self.input_path(name), base_command=base,
                 job_info=dict(n_core=self.n_core, n_thread=1), **params))
 
+    def rows(self):
+        """The table's rows: the recorded cases' from their records, then
+        the cases the study runs."""
+        rows = []
+        for name, path in self.recorded.items():
+            params = dict(self.baseline)
+            params.update(self.levers[name])
+            rows.append(row(Recorded(name, params, path)))
+        return rows + [row(case) for case in self.cases]
+
     def run(self):
         self.make_output_dir()
-        rows = [row(case) for case in self.cases]
+        rows = self.rows()
         write_table(rows, os.path.join(ROOT, 'docs',
                                        '%s_table.md' % self.get_name()),
                     self)
         plot(rows, os.path.join(ROOT, 'docs', 'figures',
                                 '%s.png' % self.get_name()))
+
+
+class Recorded:
+    """A case whose results.json is a committed record (``row`` reads it
+    as a case's folder)."""
+    def __init__(self, name, params, record):
+        self.name, self.params, self.record = name, params, record
+
+    def input_path(self, *parts):
+        assert parts == ('results.json',), parts
+        return self.record
 
 
 class Smoke(ChengCost):
@@ -125,14 +159,15 @@ class Smoke(ChengCost):
     output_interval = 0.0025
     levers = {'dp0.008': {},
               'dry_start': dict(no_warm_start=None)}
+    recorded = {}
 
     def get_name(self):
         return 'accuracy_cost_smoke'
 
     def run(self):
         self.make_output_dir()
-        rows = [row(case) for case in self.cases]
-        write_table(rows, os.path.join(self.out_dir, 'table.md'), self)
+        write_table(self.rows(), os.path.join(self.out_dir, 'table.md'),
+                    self)
 
 
 class ChengLeverCost(ChengCost):
@@ -148,6 +183,8 @@ class ChengLeverCost(ChengCost):
     tf = 0.01
     average_from = 0.0
     output_interval = 0.005
+    fixed = '--sigma-K 500'
+    recorded = {}
     #: one case at a time, so that the cases are timed alike
     n_core = 2
     baseline = dict(dp=0.006, reading='printed')
@@ -168,7 +205,7 @@ class ChengLeverCost(ChengCost):
 
     def run(self):
         self.make_output_dir()
-        rows = [row(case) for case in self.cases]
+        rows = self.rows()
         write_cost_table(rows, os.path.join(ROOT, 'docs',
                                             '%s_table.md' % self.get_name()),
                          self)

@@ -93,3 +93,52 @@ def test_cost_study_baseline_is_the_preregistered_3s_run():
     assert '--sigma-K 500' in study.fixed
     # the lever doubles the duct
     assert study.levers['deep_air']['air_band'] == 2*reading['air_band']
+
+
+def _options(command):
+    """{option: value} of a ``sphreaer run`` command line (flags -> None),
+    without its folder and threads."""
+    words = command.replace('=', ' ').split()
+    words = words[words.index('cheng_spillway') + 1:]
+    out, i = {}, 0
+    while i < len(words):
+        key = words[i]
+        value = None
+        if i + 1 < len(words) and not words[i + 1].startswith('-'):
+            value = words[i + 1]
+            try:        # 3 and 3.0 are the same end time
+                value = float(value)
+            except ValueError:
+                pass
+            i += 1
+        out[key] = value
+        i += 1
+    for key in ('-d', '--openmp'):
+        out.pop(key, None)
+    return out
+
+
+def test_cost_study_recorded_baseline_is_that_command(tmp_path):
+    """ChengCost does not run its baseline again: the committed 3 s record
+    is a run of the baseline's command (the theta of the study's cases
+    included; the record spells out the reading's q, tank and duct, the
+    scene's defaults), and the baseline's row carries its numbers."""
+    study = accuracy_cost.ChengCost
+    path = study.recorded[study.reference]
+    with open(path) as f:
+        rec = json.load(f)
+    problem = study(str(tmp_path/'sim'), str(tmp_path/'out'))
+    assert study.reference not in [c.name for c in problem.cases]
+    lever = [c for c in problem.cases if c.name == 'cfl0.3'][0]
+    ours = _options(lever.command)
+    assert ours.pop('--cfl') == 0.3
+    theirs = _options(rec['command'])
+    for key, value in (('--q', 0.168), ('--tank-depth', 0.3),
+                       ('--air-band', 0.15)):
+        assert theirs.pop(key) == value
+    assert ours == theirs
+    assert theirs['--theta'] == rec['parameters']['theta']
+    base = problem.rows()[0]
+    assert base['name'] == study.reference and not base['failed']
+    assert base['mean_error'] == rec['table4']['mean_abs']
+    assert base['wall_time'] == rec['wall_time']
