@@ -524,6 +524,10 @@ def test_chanson_viscous_film_record_outflow_reaches_q():
 #: * to 4.4 s (stop 25), after the 3.6 s record (weir -5.8 %, outflow
 #:   -1.6 %; the water upstream of the crest section rising at 0.050 q
 #:   over 3.2-3.6 s: the reservoir still fills);
+#: * to 5.2 s (stop 25), after the 4.4 s record (weir -4.0 %, outflow
+#:   -5.8 %; the chute and the reservoir each still storing about 0.03 q:
+#:   read a pass or a fail together with those rates, results.json's
+#:   crest_from_storage and the outflow against q);
 #:
 #:   sphreaer run chanson_chute --dp 0.008 --tf T --output-interval 0.02
 #:       --average-from T_FROM --warm-start-film viscous --openmp
@@ -534,6 +538,7 @@ CHANSON_VISCOUS_CONTINUED = {
     'chanson_dp008_viscous_film_2p8s.json': (2.8, 2.4),
     'chanson_dp008_viscous_film_3p6s.json': (3.6, 3.2),
     'chanson_dp008_viscous_film_4p4s.json': (4.4, 4.0),
+    'chanson_dp008_viscous_film_5p2s.json': (5.2, 4.8),
 }
 
 #: The continuations whose discharges failed the check: the measured
