@@ -22,8 +22,7 @@ averaged over 2.6-3.0 s (the flow is steady from about 2 s), with dp =
 0.008 as the baseline (about 2 hours per second of flow on one thread).
 Its baseline case is the command of the pre-registered record
 ``docs/validation/cheng_dp008_q0168_viscous_film_dynamic_walls_3s.json``
-at the paper's theta (that record's run had theta fitted; the flow does
-not depend on theta, docs/validation.md item 11). Until stop 22 the
+(theta included, below). Until stop 22 the
 study was defined on the printed q (5 s, averaged over 4.2-5.0 s), whose
 film stalls; it was never run. The levers, each against that baseline:
 
@@ -41,14 +40,14 @@ film stalls; it was never run. The levers, each against that baseline:
   14), so only the two-level Verlet remains.
 
 The sigma of eq. (20) is Banerjee's Schmidt number (``--sigma-K 500``) in
-every case, and theta 0.6691, fitted in stop 19 on r'' of item 11's 2 s
-run (docs/validation.md item 11) and not refitted per case: the study
-prices the levers at the model's best DO, it does not fit. (Until stop 25
-theta was the paper's 0.2, at which every case's DO is about half the
-experiment's, item 9, so the rows would not tell the levers apart.) With
-that theta the baseline case is the run of the pre-registered record of
-item 12, the same command: its row is that record's (``recorded``), and
-the study does not run it again.
+every case, and theta 0.6691, fitted in stop 17 on r'' of item 9's 2 s
+run at theta = 0.2 (docs/validation.md item 11) and not refitted per
+case: the study prices the levers at the model's best DO, it does not
+fit. (Until stop 25 theta was the paper's 0.2, at which every case's DO
+is about half the experiment's, item 9, so the rows would not tell the
+levers apart.) With that theta the baseline case is the run of the
+pre-registered record of item 12, the same command: its row is that
+record's (``recorded``), and the study does not run it again.
 """
 import json
 import os

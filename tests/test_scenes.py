@@ -176,7 +176,9 @@ def _check_budgets(results, tol=1e-9):
 @pytest.fixture(scope='module')
 def cheng_run(tmp_path_factory):
     out = tmp_path_factory.mktemp('cheng')
-    # the scene's defaults (the hc reading of Table 2's q), coarse
+    # the scene's defaults (the hc reading of Table 2's q), coarse; an
+    # output every 1 ms puts 3 in the averaging window (4-6 ms), which
+    # crest_from_storage needs
     proc = sphreaer('run', 'cheng_spillway', '--dp', '0.008', '--tf',
                     '0.006', '--output-interval', '0.001', '-q', '-d', out)
     assert proc.returncode == 0, proc.stderr[-3000:]
