@@ -554,6 +554,10 @@ CHANSON_VISCOUS_CONTINUED_FAILED = {
     'weir 4.0 % below q, the outflow 5.8 % below (0.931 and 0.962 q per '
     '0.2 s): the weir is within 5 %, the outflow is not; the chute and '
     'the reservoir still store water (0.03 q each)',
+    'chanson_dp008_viscous_film_5p2s.json': 'measured over 4.8-5.2 s: the '
+    'weir 5.3 % below q (5.6 % by conservation), the outflow 8.5 % below '
+    '(0.912 and 0.932 q per 0.2 s): the chute and the reservoir store '
+    'more water (303.0 kg/m at 5.2 s, 299.1 at 4.4 s)',
 }
 
 
