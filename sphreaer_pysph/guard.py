@@ -7,11 +7,19 @@ every step it checks, with a few vectorised NumPy reductions, that the time
 step has not collapsed, that the state and the rates just computed (which
 the next step would apply) are finite, and that no particle has left the
 domain. On failure it writes the current state (still finite in positions)
-as a last output file and raises :class:`NumericalBlowUp` naming the time,
-step, array, particle and cause; the run ends with a non-zero exit status.
+as a last output file, records the same in ``blow_up.json`` in the output
+folder (for tools that read folders: `sphreaer report`, the studies) and
+raises :class:`NumericalBlowUp` naming the time, step, array, particle and
+cause; the run ends with a non-zero exit status.
 """
+import json
+import os
+
 import numpy as np
 from pysph.solver.tools import Tool
+
+#: The file in the output folder that says how the folder's run blew up.
+BLOW_UP_FILE = 'blow_up.json'
 
 #: Properties checked when an array has them.
 CHECKED = ('x', 'y', 'u', 'v', 'rho', 'p', 'au', 'av', 'arho', 'C', 'aC')
@@ -49,8 +57,17 @@ class BlowUpGuard(Tool):
             margin = 0.1*max(bounds[1] - bounds[0], bounds[3] - bounds[2])
         self.margin = margin
         self.dt0 = dt_reference
+        self._started = False
 
     def pre_step(self, solver):
+        if not self._started:
+            # The file says how the folder's run ended; a run that goes on
+            # in the folder (--continue, a restart) has not ended so.
+            self._started = True
+            if _rank(solver) == 0:
+                path = os.path.join(solver.output_directory, BLOW_UP_FILE)
+                if os.path.exists(path):
+                    os.remove(path)
         # Before a step: the state and the rates it will apply are those of
         # the end of the last step (or the initial ones), and solver.dt is
         # the step about to be taken. Checking after the step would be too
@@ -114,10 +131,30 @@ class BlowUpGuard(Tool):
 
     def stop(self, solver, cause):
         solver.dump_output()
+        if _rank(solver) == 0:
+            with open(os.path.join(solver.output_directory, BLOW_UP_FILE),
+                      'w') as f:
+                json.dump(dict(t=float(solver.t), step=int(solver.count),
+                               cause=cause), f, indent=1)
         raise NumericalBlowUp(
             'numerical blow-up at t = %g s, step %d: %s. The state at this '
             'step is in the last output file of %s.' % (
                 solver.t, solver.count, cause, solver.output_directory))
+
+
+def read_blow_up(directory):
+    """The blow-up record of an output folder (t, step, cause), or None
+    where its run did not blow up."""
+    path = os.path.join(directory, BLOW_UP_FILE)
+    if not os.path.exists(path):
+        return None
+    with open(path) as f:
+        return json.load(f)
+
+
+def _rank(solver):
+    comm = getattr(solver, 'comm', None)
+    return 0 if comm is None else comm.Get_rank()
 
 
 def chosen_time_step(solver):

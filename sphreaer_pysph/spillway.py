@@ -43,7 +43,7 @@ from pysph.solver.tools import Tool
 from .budget import SourceIntegral
 from .errors import InputError
 from .geometry import cell_lattice, duct_lid
-from .guard import BlowUpGuard
+from .guard import BlowUpGuard, read_blow_up
 from .inflow import FlowBoundaries
 from .particles import hydrostatic_water_density, make_phase
 from .scheme import ReaerationScheme
@@ -749,6 +749,9 @@ class SpillwayScene(Application):
                        averaging=dict(t_from=float(times[window[0]]),
                                       t_to=float(times[-1]),
                                       samples=int(len(window))))
+        blow_up = read_blow_up(self.output_dir)
+        if blow_up is not None:     # its last output is the blown-up state
+            results['blow_up'] = blow_up
         results['segments'] = self._budget_file().get('segments')
         results.update(self._run_numbers(data))
         results['budgets'] = self._budgets(arrays)

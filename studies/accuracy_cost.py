@@ -59,6 +59,8 @@ HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.dirname(HERE)
 sys.path.insert(0, ROOT)
 
+from sphreaer_pysph.guard import read_blow_up  # noqa: E402
+
 
 def sphreaer():
     """The sphreaer command of the interpreter that runs the study."""
@@ -236,8 +238,12 @@ def _write_markdown_table(rows, path, problem, columns, cells):
              '|---|---|%s' % ('---|'*len(columns))]
     for r in rows:
         opts = ' '.join('%s=%s' % kv for kv in r['params'].items())
-        if r['failed']:
-            body = ['no results.json (blew up or still running: see its '
+        if r['blow_up'] is not None:
+            b = r['blow_up']
+            body = ['blew up at t = %.4g s (step %d): %s' % (
+                b['t'], b['step'], b['cause'])] + ['']*(len(columns) - 1)
+        elif r['failed']:
+            body = ['no results.json (still running or stopped: see its '
                     'log)'] + ['']*(len(columns) - 1)
         else:
             body = cells(r)
@@ -250,15 +256,20 @@ def _write_markdown_table(rows, path, problem, columns, cells):
 
 def row(case):
     """The study's numbers of one finished case, from its results.json;
-    a case that blew up (no results.json, a guard message in its log) is
-    a row too, with the time it reached."""
+    a case that blew up (its folder's blow_up.json, written by the guard)
+    is a row too, with the time, step and cause; a case with neither is
+    still running or was stopped."""
     path = case.input_path('results.json')
-    out = dict(name=case.name, params=case.params)
+    out = dict(name=case.name, params=case.params, blow_up=None)
     if not os.path.exists(path):
         out['failed'] = True
+        out['blow_up'] = read_blow_up(os.path.dirname(path))
         return out
     with open(path) as f:
         res = json.load(f)
+    if res.get('blow_up') is not None:  # `sphreaer report` of a blow-up
+        out.update(failed=True, blow_up=res['blow_up'])
+        return out
     t4 = res.get('table4') or {}
     out.update(
         failed=False, t_end=res['t_end'], wall_time=res['wall_time'],

@@ -8,7 +8,7 @@ import pytest
 from pysph.solver.utils import get_files, load
 
 from guard_apps import BrokenTank, LandingTank
-from sphreaer_pysph.guard import NumericalBlowUp
+from sphreaer_pysph.guard import BLOW_UP_FILE, NumericalBlowUp, read_blow_up
 
 HERE = os.path.dirname(__file__)
 
@@ -31,6 +31,19 @@ def test_guard_names_the_cause(tmp_path, spoil, words):
     step = int(message.split('step ')[1].split(':')[0])
     last = load(get_files(str(tmp_path))[-1])
     assert int(last['solver_data']['count']) == step
+    # ... and the folder says so, for `sphreaer report` and the studies.
+    record = read_blow_up(str(tmp_path))
+    assert record['step'] == step
+    assert record['t'] == float(last['solver_data']['t'])
+    assert ': %s. ' % record['cause'] in message
+
+
+def test_a_run_that_goes_on_in_the_folder_clears_its_blow_up(tmp_path):
+    (tmp_path/BLOW_UP_FILE).write_text('{"t": 1.0, "step": 5, "cause": "x"}')
+    LandingTank(fname='tank').run(['-d', str(tmp_path), '-q', '--dp', '0.01',
+                                   '--tf-tank', '1', '--max-steps', '3'])
+    assert read_blow_up(str(tmp_path)) is None
+    assert len(get_files(str(tmp_path))) > 0
 
 
 def test_blow_up_exits_non_zero_without_segfault(tmp_path):

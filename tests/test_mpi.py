@@ -338,6 +338,10 @@ def test_blow_up_on_one_rank_stops_every_rank(tmp_path):
     text = proc.stdout + proc.stderr
     assert 'NumericalBlowUp' in text and 'far outside the domain' in text
     assert 'on rank' in text
+    # written once, by rank 0, with the rank that saw it
+    from sphreaer_pysph.guard import read_blow_up
+    cause = read_blow_up(str(tmp_path))['cause']
+    assert cause.startswith('on rank') and 'far outside the domain' in cause
 
 
 # ---------------------------------------------------------------------------

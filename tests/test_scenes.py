@@ -3,6 +3,7 @@ short run of each scene writes results.json and plots, ``sphreaer report``
 rebuilds them, the open boundaries keep the budgets."""
 import json
 import os
+import shutil
 import subprocess
 import sys
 
@@ -290,6 +291,20 @@ def test_report_rebuilds_results(cheng_run):
     after = json.loads((cheng_run/'results.json').read_text())
     for key in ('points', 'budgets', 'discharge', 'steps'):
         assert after[key] == before[key]
+    assert 'blow_up' not in after
+
+
+def test_report_of_a_blown_up_run_says_so(cheng_run, tmp_path):
+    """The guard's blow_up.json (tests/test_guard.py) goes into the
+    report's results.json, so that the studies tell a blow-up's results
+    from a finished run's."""
+    out = tmp_path/'blown'
+    shutil.copytree(str(cheng_run), str(out))
+    record = dict(t=0.006, step=1234, cause="non-finite au in array 'water'")
+    (out/'blow_up.json').write_text(json.dumps(record))
+    proc = sphreaer('report', out, timeout=300)
+    assert proc.returncode == 0, proc.stderr
+    assert json.loads((out/'results.json').read_text())['blow_up'] == record
 
 
 def test_restart_continues_the_budgets(cheng_run, tmp_path):

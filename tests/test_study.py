@@ -14,6 +14,7 @@ RECORD = os.path.join(HERE, '..', 'docs', 'validation',
 pytest.importorskip('automan')
 sys.path.insert(0, os.path.join(HERE, '..', 'studies'))
 import accuracy_cost  # noqa: E402
+from sphreaer_pysph.guard import BLOW_UP_FILE  # noqa: E402
 
 
 class _Case:
@@ -28,17 +29,25 @@ def _cases(tmp_path):
     done = tmp_path/'dp0.006'
     done.mkdir()
     shutil.copy(RECORD, str(done/'results.json'))
-    missing = tmp_path/'soft_air'
+    missing = tmp_path/'alpha0.01'
     missing.mkdir()
+    blown = tmp_path/'soft_air'
+    blown.mkdir()
+    # what the guard writes (tests/test_guard.py checks that it does)
+    (blown/BLOW_UP_FILE).write_text(json.dumps(dict(
+        t=0.0085, step=2750, cause="non-finite au in array 'water'")))
     return [_Case(str(done), 'dp0.006', dict(dp=0.006)),
-            _Case(str(missing), 'soft_air', dict(c0_air=40.0))]
+            _Case(str(missing), 'alpha0.01', dict(alpha=0.01)),
+            _Case(str(blown), 'soft_air', dict(c0_air=40.0))]
 
 
 def test_rows_carry_the_record_numbers(tmp_path):
     with open(RECORD) as f:
         rec = json.load(f)
-    done, missing = [accuracy_cost.row(c) for c in _cases(tmp_path)]
-    assert missing['failed'] and not done['failed']
+    done, missing, blown = [accuracy_cost.row(c) for c in _cases(tmp_path)]
+    assert missing['failed'] and not done['failed'] and blown['failed']
+    assert missing['blow_up'] is None and done['blow_up'] is None
+    assert blown['blow_up']['step'] == 2750
     assert done['mean_error'] == rec['table4']['mean_abs']
     assert done['worst_error'] == rec['table4']['worst_abs']
     assert done['r_error'] == rec['r_double_prime_error']
@@ -58,6 +67,9 @@ def test_tables_are_written(tmp_path):
         rec = json.load(f)
     assert '%.1f %%' % (100*rec['table4']['worst_abs']) in a[4]
     assert 'no results.json' in a[5] and 'no results.json' in b[5]
+    for table in (a, b):
+        assert "blew up at t = 0.0085 s (step 2750): non-finite au in " \
+            "array 'water'" in table[6]
     # the baseline against itself, and its wall time per second of flow
     assert '| 1.00 |' in b[4]
     assert '%.2f' % (rec['wall_time']/rec['t_end']/3600) in b[4]
