@@ -82,9 +82,13 @@ class ChengCost(Problem):
     fixed = '--sigma-K 500 --theta 0.6691'
     #: case name -> the committed record of a run of that case's command,
     #: which is its row (tests/test_study.py checks the command)
-    recorded = {'dp0.008': os.path.join(
-        ROOT, 'docs', 'validation',
-        'cheng_dp008_q0168_viscous_film_dynamic_walls_3s.json')}
+    recorded = {
+        'dp0.008': os.path.join(
+            ROOT, 'docs', 'validation',
+            'cheng_dp008_q0168_viscous_film_dynamic_walls_3s.json'),
+        # run by the study's command in stop 26; blew up at 41 ms
+        'soft_air': os.path.join(
+            ROOT, 'docs', 'validation', 'cheng_dp008_soft_air_blow_up.json')}
     #: the baseline's own options (the levers change them)
     baseline = dict(dp=0.008, warm_start_film='viscous',
                     wall_pressure='dynamic')

@@ -154,3 +154,27 @@ def test_cost_study_recorded_baseline_is_that_command(tmp_path):
     assert base['name'] == study.reference and not base['failed']
     assert base['mean_error'] == rec['table4']['mean_abs']
     assert base['wall_time'] == rec['wall_time']
+
+
+def test_cost_study_recorded_blow_up_is_that_case(tmp_path):
+    """A recorded case besides the baseline is a run of exactly that case's
+    command, at a clean commit, and its row is its blow-up."""
+    study = accuracy_cost.ChengCost
+
+    class Everything(study):
+        recorded = {}
+    commands = dict((c.name, c.command) for c in Everything(
+        str(tmp_path/'a'), str(tmp_path/'b')).cases)
+    rows = dict((r['name'], r) for r in study(
+        str(tmp_path/'c'), str(tmp_path/'d')).rows())
+    others = [name for name in study.recorded if name != study.reference]
+    assert others
+    for name in others:
+        with open(study.recorded[name]) as f:
+            rec = json.load(f)
+        assert _options(rec['command']) == _options(commands[name]), name
+        assert not rec['commit'].endswith('-dirty')
+        assert rec['blow_up'] is not None
+        assert rows[name]['failed'] and rows[name]['blow_up'] == \
+            rec['blow_up']
+        assert rec['t_end'] == rec['blow_up']['t']
