@@ -56,7 +56,7 @@ import runpy
 import sys
 
 from .errors import InputError
-from .guard import NumericalBlowUp
+from .guard import NumericalBlowUp, read_blow_up
 
 PACKAGE = 'sphreaer_pysph.examples'
 PROG = 'sphreaer'
@@ -298,6 +298,11 @@ def cmd_report(target, example=None):
     print('%s: report of %s (%s) in %s: %s' % (
         PROG, example, cls.__name__, out_dir,
         ('wrote ' + ', '.join(changed)) if changed else 'no file written'))
+    blow_up = read_blow_up(out_dir)
+    if blow_up is not None:
+        print('%s: the run blew up at t = %g s, step %d (%s): the results '
+              'are of that state' % (PROG, blow_up['t'], blow_up['step'],
+                                     blow_up['cause']))
     return 0
 
 

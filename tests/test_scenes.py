@@ -305,6 +305,8 @@ def test_report_of_a_blown_up_run_says_so(cheng_run, tmp_path):
     proc = sphreaer('report', out, timeout=300)
     assert proc.returncode == 0, proc.stderr
     assert json.loads((out/'results.json').read_text())['blow_up'] == record
+    assert "blew up at t = 0.006 s, step 1234 (non-finite au in array " \
+        "'water')" in proc.stdout
 
 
 def test_restart_continues_the_budgets(cheng_run, tmp_path):
