@@ -13,7 +13,9 @@ re-exported here under the paper's names:
 * gravity: ``pysph.sph.basic_equations.BodyForce``.
 
 The pressure gradient across a 1000:1.09 interface and the cohesion of the
-air are written here.
+air are written here, and an optional density diffusion that the paper
+does not have (delta-SPH in the one-pass form with the hydrostatic part
+taken out, which PySPH lacks: its delta-SPH needs a second neighbour pass).
 """
 from pysph.sph.equation import Equation
 from pysph.sph.basic_equations import (  # noqa: F401
@@ -106,3 +108,43 @@ class Cohesion(Equation):
         d_au[d_idx] += tmp*DWIJ[0]
         d_av[d_idx] += tmp*DWIJ[1]
         d_aw[d_idx] += tmp*DWIJ[2]
+
+
+class DensityDiffusion(Equation):
+    r"""**Density diffusion** (delta-SPH) of Molteni & Colagrossi (2009),
+    with the hydrostatic correction of Fourtakas et al. (2019); not in
+    the paper (an option, ``density_diffusion``, off by default)
+
+    .. math::
+
+        \left.\frac{d\rho_i}{dt}\right|_D = \delta h c_0 \sum_j
+        \psi_{ij} \cdot \nabla_i W_{ij} \frac{m_j}{\rho_j}, \quad
+        \psi_{ij} = 2 \left(\rho_j - \rho_i - \rho^H_{ji}\right)
+        \frac{\mathbf{x}_j - \mathbf{x}_i}{|\mathbf{x}_j -
+        \mathbf{x}_i|^2}, \quad
+        \rho^H_{ji} = \frac{\rho_0\, \mathbf{g} \cdot (\mathbf{x}_j -
+        \mathbf{x}_i)}{c_0^2}
+
+    It damps the density (so pressure) noise of weakly compressible SPH;
+    the hydrostatic part of the density difference is taken out, so that a
+    fluid at rest stays at rest. Sources: the destination's own phase.
+    """
+
+    def __init__(self, dest, sources, delta, c0, rho0, gx=0.0, gy=0.0,
+                 gz=0.0):
+        self.delta = delta
+        self.c0 = c0
+        self.rho0 = rho0
+        self.gx = gx
+        self.gy = gy
+        self.gz = gz
+        super(DensityDiffusion, self).__init__(dest, sources)
+
+    def loop(self, d_idx, s_idx, d_rho, s_rho, s_m, d_arho, XIJ, R2IJ, HIJ,
+             EPS, DWIJ):
+        # XIJ = x_i - x_j, so x_j - x_i = -XIJ
+        rho_h = -self.rho0*(self.gx*XIJ[0] + self.gy*XIJ[1] +
+                            self.gz*XIJ[2])/(self.c0*self.c0)
+        fac = -2.0*(s_rho[s_idx] - d_rho[d_idx] - rho_h)/(R2IJ + EPS)
+        psi_dw = fac*(XIJ[0]*DWIJ[0] + XIJ[1]*DWIJ[1] + XIJ[2]*DWIJ[2])
+        d_arho[d_idx] += self.delta*HIJ*self.c0*psi_dw*s_m[s_idx]/s_rho[s_idx]

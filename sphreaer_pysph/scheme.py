@@ -9,7 +9,7 @@ from .eos import TaitEOSBackground
 from .inflow import BufferStep
 from .integrator import FluidDOStep, FluidStep, FrozenDOStep, VerletIntegrator
 from .momentum import (BodyForce, Cohesion, ContinuityEquation,
-                       MonaghanArtificialViscosity,
+                       DensityDiffusion, MonaghanArtificialViscosity,
                        PressureGradientSinglePhase,
                        PressureGradientTwoPhase, XSPHCorrection)
 from .oxygen import (DOAdvection, DODiffusion, FluidNeighbourCount,
@@ -69,7 +69,7 @@ class ReaerationScheme(Scheme):
                  xsph_eps=0.3,
                  gx=0.0, gy=-9.8, gz=0.0, pressure_form='two-phase',
                  water_continuity='all', wall_pressure='dynamic',
-                 wall_relaxation=None,
+                 wall_relaxation=None, density_diffusion=None,
                  air_phase=True, oxygen=True, hydrodynamics=True,
                  D_mol=2.0e-9, Cs=10.48, theta=0.2, sigma_t=1.0,
                  sigma_K=None,
@@ -139,6 +139,11 @@ class ReaerationScheme(Scheme):
             relaxation time (s) of the dynamic walls' density towards the
             one extrapolated from the fluid (WallDensityRelaxation; not in
             the paper); None: none, the paper's walls
+        density_diffusion : float or None
+            the delta of a delta-SPH density diffusion within each phase
+            (momentum.DensityDiffusion, Molteni & Colagrossi 2009 with
+            Fourtakas et al.'s hydrostatic part; not in the paper);
+            None or 0: none, the paper's continuity
         air_phase, oxygen, hydrodynamics : bool
             physics switches
         D_mol : float
@@ -183,6 +188,7 @@ class ReaerationScheme(Scheme):
         self.water_continuity = water_continuity
         self.wall_pressure = wall_pressure
         self.wall_relaxation = wall_relaxation
+        self.density_diffusion = density_diffusion
         self.air_phase = air_phase
         self.oxygen = oxygen
         self.hydrodynamics = hydrodynamics
@@ -250,7 +256,7 @@ class ReaerationScheme(Scheme):
             value = getattr(self, name)
             if not value >= 0:
                 raise InputError('%s must be >= 0, got %r' % (name, value))
-        for name in ('p_b', 'alpha_c', 'alpha_air'):
+        for name in ('p_b', 'alpha_c', 'alpha_air', 'density_diffusion'):
             value = getattr(self, name)
             if value is not None and not value >= 0:
                 raise InputError('%s must be >= 0, got %r' % (name, value))
@@ -326,6 +332,12 @@ class ReaerationScheme(Scheme):
                            "the one extrapolated from the fluid over this "
                            "time (s), bounding their ratchet (not in the "
                            "paper; default: none).")
+        group.add_argument('--density-diffusion', dest='density_diffusion',
+                           type=float, default=None,
+                           help='The delta of a delta-SPH density diffusion '
+                           'within each phase (Molteni & Colagrossi 2009, '
+                           'hydrostatic part taken out; not in the paper; '
+                           'default: none).')
         add_bool_argument(group, 'air-phase', dest='air_phase', default=None,
                           help='Simulate the air phase.')
         add_bool_argument(group, 'oxygen', dest='oxygen', default=None,
@@ -354,7 +366,8 @@ class ReaerationScheme(Scheme):
         names = ['alpha', 'alpha_air', 'beta', 'xsph_eps', 'c0_water',
                  'c0_air', 'p_b',
                  'alpha_c', 'pressure_form', 'water_continuity',
-                 'wall_pressure', 'wall_relaxation', 'air_phase',
+                 'wall_pressure', 'wall_relaxation', 'density_diffusion',
+                 'air_phase',
                  'oxygen', 'hydrodynamics', 'turbulent_diffusion', 'D_mol',
                  'Cs', 'theta', 'sigma_K']
         data = dict((name, self._smart_getattr(options, name))
@@ -483,6 +496,14 @@ class ReaerationScheme(Scheme):
                         beta=self.beta),
                 ])
                 same_phase = self.waters if name == water else self.airs
+                if self.density_diffusion:
+                    c0, rho0 = ((self.c0_water, self.rho0_water)
+                                if name == water else
+                                (self.c_air, self.rho0_air))
+                    pairwise.append(DensityDiffusion(
+                        dest=name, sources=same_phase,
+                        delta=self.density_diffusion, c0=c0, rho0=rho0,
+                        gx=self.gx, gy=self.gy, gz=self.gz))
                 if name == self.air and self.cohesion > 0:
                     pairwise.append(Cohesion(dest=name, sources=same_phase,
                                              alpha_c=self.cohesion))

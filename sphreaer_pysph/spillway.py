@@ -698,7 +698,7 @@ class SpillwayScene(Application):
                  'gamma_air', 'c0_water', 'c_air', 'B', 'B_air',
                  'background_pressure', 'cohesion', 'alpha', 'alpha_air',
                  'beta', 'xsph_eps', 'pressure_form', 'water_continuity',
-                 'wall_pressure', 'wall_relaxation',
+                 'wall_pressure', 'wall_relaxation', 'density_diffusion',
                  'air_phase', 'oxygen',
                  'hydrodynamics', 'D_mol', 'Cs', 'theta', 'sigma_t',
                  'schmidt_K',

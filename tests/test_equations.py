@@ -28,8 +28,9 @@ from sphreaer_pysph.boundaries import (
 )
 from sphreaer_pysph.eos import TaitEOSBackground
 from sphreaer_pysph.momentum import (
-    BodyForce, Cohesion, ContinuityEquation, MonaghanArtificialViscosity,
-    PressureGradientSinglePhase, PressureGradientTwoPhase, XSPHCorrection,
+    BodyForce, Cohesion, ContinuityEquation, DensityDiffusion,
+    MonaghanArtificialViscosity, PressureGradientSinglePhase,
+    PressureGradientTwoPhase, XSPHCorrection,
 )
 from sphreaer_pysph.oxygen import (
     DOAdvection, DODiffusion, FluidNeighbourCount, InterfacialSource,
@@ -303,6 +304,19 @@ def ref_dt_cfl(state, dest, sources):
     _, mu = ref_mu(P)
     amu = np.where(P['nbr'], np.abs(mu), 0.0)
     return state[dest]['cs'] + np.max(amu, axis=1)
+
+
+def ref_density_diffusion(state, name, delta, c0, rho0, gx, gy):
+    """delta-SPH of Molteni & Colagrossi with Fourtakas et al.'s hydrostatic
+    part: delta h_ij c0 sum_j 2 (rho_j - rho_i - rho0 g . x_ji/c0^2)
+    x_ji . grad_i W_ij/(r_ij^2 + eta^2) m_j/rho_j, x_ji = x_j - x_i."""
+    P = pairs(state, name, [name])
+    d, s = state[name], P['s']
+    xji, yji = -P['xij'], -P['yij']
+    drho = s['rho'][None, :] - d['rho'][:, None] - \
+        rho0*(gx*xji + gy*yji)/c0**2
+    psi_dw = 2.0*drho*(xji*P['gx'] + yji*P['gy'])/(P['r2'] + P['eta2'])
+    return np.sum(delta*P['hij']*c0*psi_dw*s['m']/s['rho'], axis=1)
 
 
 def ref_do_advection(state):
@@ -657,6 +671,90 @@ def test_cohesion(state):
     y = state['air']['y']
     assert np.all(fy[y < NY_WATER*DP + DP] > 0.0)
     assert np.all(fy[y > (NY_WATER + NY_AIR - 1)*DP] < 0.0)
+
+
+def test_density_diffusion(state):
+    """DensityDiffusion (not in the paper) adds to arho, within a phase."""
+    g = (0.3, -9.8)
+    arrays = make_arrays(state)
+    arho0 = {}
+    for name in FLUIDS:
+        arho0[name] = np.linspace(-1.0, 1.0, len(state[name]['x']))
+        arrays[name].arho[:] = arho0[name]
+    c0 = {'water': C0_W, 'air': 474.0}
+    rho0 = {'water': RHO_W, 'air': RHO_A}
+    evaluate(arrays, [DensityDiffusion(dest=name, sources=[name],
+                                       delta=0.1, c0=c0[name],
+                                       rho0=rho0[name], gx=g[0], gy=g[1])
+                      for name in FLUIDS])
+    for name in FLUIDS:
+        ref = ref_density_diffusion(state, name, 0.1, c0[name], rho0[name],
+                                    *g)
+        assert np.max(np.abs(ref)) > 0.0
+        assert_close(get(arrays[name], 'arho') - arho0[name], ref,
+                     name + ' arho (density diffusion)')
+
+
+def test_density_diffusion_keeps_hydrostatic_water_at_rest():
+    """A column of water at its hydrostatic density on a regular lattice:
+    at its free surface (where the kernel is cut) the diffusion without
+    the hydrostatic part drives the density down the column's gradient;
+    with it the rate there is the interior's, the residue of the
+    linearised rho^H (the curvature of eq. 10: -0.016 kg/m^3/s here)."""
+    scheme = ReaerationScheme(water='water', air=None, solids=[], dim=2,
+                              dp=DP, oxygen=False)
+    depth = 0.2
+    x, y = _lattice(10, int(round(depth/DP)), 0.0, 0.0)
+    from sphreaer_pysph.particles import hydrostatic_water_density
+    rho = hydrostatic_water_density(scheme, depth - y, -scheme.gy)
+    column = dict(x=x, y=y, u=0*x, v=0*x, w=0*x, m=RHO_W*DP**2 + 0*x,
+                  h=HDX*DP + 0*x, rho=rho, p=0*x, cs=0*x)
+    middle = (x > 3*DP) & (x < 7*DP)
+    top = middle & (y > depth - 3*DP)
+    interior = middle & (y > 3*DP) & (y < depth - 3*DP)
+    rates = {}
+    for gy in (0.0, scheme.gy):     # without and with the hydrostatic part
+        pa = get_particle_array(name='water', **{
+            k: v.copy() for k, v in column.items()})
+        for prop in HYDRO_PROPS:
+            if prop not in pa.properties:
+                pa.add_property(prop)
+        evaluate({'water': pa}, [DensityDiffusion(
+            dest='water', sources=['water'], delta=0.1,
+            c0=scheme.c0_water, rho0=RHO_W, gy=gy)])
+        rates[gy] = get(pa, 'arho')
+        # the PySPH class is the formula (the reference's rho^H has g.x_ji)
+        assert_close(rates[gy], ref_density_diffusion(
+            {'water': column}, 'water', 0.1, scheme.c0_water, RHO_W, 0.0,
+            gy), 'arho, gy = %g' % gy)
+    plain, corrected = rates[0.0], rates[scheme.gy]
+    plain_top = np.max(np.abs(plain[top]))
+    assert plain_top > 10.0           # measured: 31 kg/m^3/s
+    assert np.max(np.abs(corrected[top])) < 1e-3*plain_top
+    assert np.max(np.abs(corrected[top])) < \
+        1.5*np.max(np.abs(corrected[interior]))
+
+
+def test_scheme_builds_density_diffusion_only_when_asked():
+    def diffusions(**kw):
+        scheme = ReaerationScheme(water='water', air='air', solids=['wall'],
+                                  dim=2, dp=DP, water_buffers=['inlet'],
+                                  air_buffers=['air_inlet'], **kw)
+        return scheme, [eq for g in scheme.get_equations()
+                        for eq in g.equations
+                        if isinstance(eq, DensityDiffusion)]
+    assert diffusions()[1] == []
+    scheme, eqs = diffusions(density_diffusion=0.1)
+    by_dest = dict((eq.dest, eq) for eq in eqs)
+    assert sorted(by_dest) == ['air', 'water']
+    assert by_dest['water'].sources == ['water', 'inlet']
+    assert by_dest['air'].sources == ['air', 'air_inlet']
+    assert (by_dest['water'].c0, by_dest['air'].c0) == \
+        (scheme.c0_water, scheme.c_air)
+    assert by_dest['air'].delta == 0.1 and by_dest['air'].gy == scheme.gy
+    from sphreaer_pysph.errors import InputError
+    with pytest.raises(InputError, match='density_diffusion'):
+        diffusions(density_diffusion=-0.1)
 
 
 def test_do_advection(state):
