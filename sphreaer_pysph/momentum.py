@@ -125,9 +125,11 @@ class DensityDiffusion(Equation):
         \rho^H_{ji} = \frac{\rho_0\, \mathbf{g} \cdot (\mathbf{x}_j -
         \mathbf{x}_i)}{c_0^2}
 
-    It damps the density (so pressure) noise of weakly compressible SPH;
-    the hydrostatic part of the density difference is taken out, so that a
-    fluid at rest stays at rest. Sources: the destination's own phase.
+    with :math:`|\mathbf{x}_j - \mathbf{x}_i|^2 + 0.01 h^2` in the
+    denominator (PySPH's ``EPS``), as in eq. (15). It damps the density
+    (so pressure) noise of weakly compressible SPH; the hydrostatic part
+    of the density difference is taken out, so that a fluid at rest stays
+    at rest. Sources: the destination's own phase.
     """
 
     def __init__(self, dest, sources, delta, c0, rho0, gx=0.0, gy=0.0,
