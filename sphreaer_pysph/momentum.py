@@ -16,8 +16,11 @@ The pressure gradient across a 1000:1.09 interface and the cohesion of the
 air are written here, and two options that the paper does not have: a
 density diffusion (delta-SPH in the one-pass form with the hydrostatic part
 taken out, which PySPH lacks: its delta-SPH needs a second neighbour pass)
-and a particle shifting of the air in the step's own neighbour pass.
+and a particle shifting of the air that moves the density with the
+particle.
 """
+from math import sqrt
+
 from pysph.sph.equation import Equation
 from pysph.sph.basic_equations import (  # noqa: F401
     BodyForce, MonaghanArtificialViscosity,
@@ -163,36 +166,93 @@ class FickianShifting(Equation):
         \delta\mathbf{u}^s_i = -A\, h_i |\mathbf{u}_i| \nabla C_i, \quad
         \nabla C_i = \sum_j \frac{m_j}{\rho_j} \nabla_i W_{ij}
 
-    added to the position rate as XSPH's correction is (``ax``: a step
-    moves a particle by :math:`\Delta t(\mathbf{u} + \mathbf{a}_x)`), so
-    that a step shifts it by Skillen et al.'s :math:`-A h |\mathbf{u}|
-    \Delta t \nabla C`: down the gradient of the particle concentration,
-    from clusters into voids, by at most about A times its own advection.
-    The density and velocity are not corrected for the shift (as in
-    DualSPHysics). Sources: every neighbour, both phases and the walls, so
-    that next to the water or a wall the kernel is full and the gradient
-    is the disorder's, not the edge's. Comes after the XSPH correction in
-    its group: that one zeroes ``ax``.
+    a velocity of the particle's path, down the gradient of the particle
+    concentration (from clusters into voids, at most about A times its
+    advection per step), stored in ``ushift, vshift, wshift``, with the
+    density rate of the particle's own part of it,
+    ``arho_shift`` :math:`= \rho_i\, \delta\mathbf{u}^s_i \cdot \nabla C_i`,
+    for :class:`ShiftedContinuity`, which moves the particle and its
+    density with it. Sources: every neighbour, both phases and the walls,
+    so that next to the water or a wall the kernel is full and the gradient
+    is the disorder's, not the edge's.
 
-    PySPH's ``pysph.sph.wc.shift.FickianShift`` is this formula, but its
-    ``ShiftPositions`` tool applies it after the step with an evaluator of
-    its own: one array as its only source (the cut kernel at the water
-    would push the air into it), a second neighbour search and pass per
-    step outside the solver's domain manager (so not across MPI ranks),
-    the solver's first time step instead of the adaptive one, and
-    positions moved inside the neighbour loop that other particles are
-    still reading. This term rides in the step's group instead.
+    A group of its own before the step's: the continuity needs the shifts
+    of the neighbours. PySPH's ``pysph.sph.wc.shift.FickianShift`` is this
+    formula, but its ``ShiftPositions`` tool moves the positions after the
+    step with an evaluator of its own: one array as its only source (the
+    cut kernel at the water would push the air into it), a neighbour search
+    outside the solver's domain manager (so not across MPI ranks), the
+    solver's first time step instead of the adaptive one, positions moved
+    inside the neighbour loop that other particles are still reading, and
+    no density change for the move (the next class says why that matters).
     """
 
     def __init__(self, dest, sources, A=2.0):
         self.A = A
         super(FickianShifting, self).__init__(dest, sources)
 
-    def loop(self, d_idx, s_idx, d_h, d_u, d_v, d_w, d_ax, d_ay, d_az, s_m,
-             s_rho, DWIJ):
-        speed = sqrt(d_u[d_idx]*d_u[d_idx] + d_v[d_idx]*d_v[d_idx] +
-                     d_w[d_idx]*d_w[d_idx])
-        fac = -self.A*d_h[d_idx]*speed*s_m[s_idx]/s_rho[s_idx]
-        d_ax[d_idx] += fac*DWIJ[0]
-        d_ay[d_idx] += fac*DWIJ[1]
-        d_az[d_idx] += fac*DWIJ[2]
+    def initialize(self, d_idx, d_ushift, d_vshift, d_wshift):
+        d_ushift[d_idx] = 0.0
+        d_vshift[d_idx] = 0.0
+        d_wshift[d_idx] = 0.0
+
+    def loop(self, d_idx, s_idx, d_ushift, d_vshift, d_wshift, s_m, s_rho,
+             DWIJ):
+        # the concentration gradient first; post_loop scales it
+        vol = s_m[s_idx]/s_rho[s_idx]
+        d_ushift[d_idx] += vol*DWIJ[0]
+        d_vshift[d_idx] += vol*DWIJ[1]
+        d_wshift[d_idx] += vol*DWIJ[2]
+
+    def post_loop(self, d_idx, d_h, d_u, d_v, d_w, d_rho, d_ushift,
+                  d_vshift, d_wshift, d_arho_shift):
+        gx = d_ushift[d_idx]
+        gy = d_vshift[d_idx]
+        gz = d_wshift[d_idx]
+        fac = -self.A*d_h[d_idx]*sqrt(d_u[d_idx]*d_u[d_idx] +
+                                      d_v[d_idx]*d_v[d_idx] +
+                                      d_w[d_idx]*d_w[d_idx])
+        d_ushift[d_idx] = fac*gx
+        d_vshift[d_idx] = fac*gy
+        d_wshift[d_idx] = fac*gz
+        d_arho_shift[d_idx] = d_rho[d_idx]*fac*(gx*gx + gy*gy + gz*gz)
+
+
+class ShiftedContinuity(Equation):
+    r"""**The shift in the position and the density rates** (with
+    :class:`FickianShifting`; not in the paper)
+
+    .. math::
+
+        \frac{d\mathbf{r}_i}{dt} \mathrel{+}= \delta\mathbf{u}^s_i, \quad
+        \frac{d\rho_i}{dt} \mathrel{+}= \rho_i \sum_j \frac{m_j}{\rho_j}
+        (\delta\mathbf{u}^s_i - \delta\mathbf{u}^s_j)\cdot\nabla_i W_{ij}
+
+    eq. (4) with the velocity of the particles' paths, u + du (the
+    transport velocity of Adami et al. 2013, whose density is a kernel sum
+    over the particles where they are), so that the density follows a
+    particle's move. The :math:`\delta\mathbf{u}^s_i` part, summed over
+    every neighbour, is ``arho_shift``; the sum here is over the shifted
+    particles only (the air; the shift of the others is 0).
+
+    Without the density part the shift of the air filled the gap that the
+    walls' and the water's pressure keep open, the pressure pushed the
+    particles back with a real velocity, and that velocity's divergence
+    compressed the air without end: in the air duct of tests/test_inflow.py
+    (``test_air_duct_outlet_with_shifting``) the air ran to the outlet at
+    15 m/s within 10 ms and the duct emptied. The position part comes after
+    the XSPH correction, which zeroes ``ax``.
+    """
+
+    def loop(self, d_idx, s_idx, d_rho, d_arho, s_m, s_rho, s_ushift,
+             s_vshift, s_wshift, DWIJ):
+        d_arho[d_idx] -= d_rho[d_idx]*s_m[s_idx]/s_rho[s_idx]*(
+            s_ushift[s_idx]*DWIJ[0] + s_vshift[s_idx]*DWIJ[1] +
+            s_wshift[s_idx]*DWIJ[2])
+
+    def post_loop(self, d_idx, d_arho, d_arho_shift, d_ax, d_ay, d_az,
+                  d_ushift, d_vshift, d_wshift):
+        d_arho[d_idx] += d_arho_shift[d_idx]
+        d_ax[d_idx] += d_ushift[d_idx]
+        d_ay[d_idx] += d_vshift[d_idx]
+        d_az[d_idx] += d_wshift[d_idx]

@@ -12,7 +12,8 @@ from .momentum import (BodyForce, Cohesion, ContinuityEquation,
                        DensityDiffusion, FickianShifting,
                        MonaghanArtificialViscosity,
                        PressureGradientSinglePhase,
-                       PressureGradientTwoPhase, XSPHCorrection)
+                       PressureGradientTwoPhase, ShiftedContinuity,
+                       XSPHCorrection)
 from .oxygen import (DOAdvection, DODiffusion, FluidNeighbourCount,
                      InterfacialSource)
 from .timestep import TimeStepCriteria
@@ -32,6 +33,9 @@ WALL_PROPS = ['x', 'y', 'z', 'u', 'v', 'w', 'm', 'h', 'rho', 'rho0', 'p',
 FLUID_WALL_PROPS = ['x', 'y', 'z', 'u', 'v', 'w', 'm', 'h', 'rho', 'p',
                     'cs', 'wij', 'gid', 'pid', 'tag']
 DO_PROPS = ['C', 'aC', 'S_C', 'n_fluid', 'n_air', 'dt_visc']
+# The air's shift velocity and the density rate of its own part
+# (momentum.FickianShifting), on the air's arrays with air_shifting only.
+SHIFT_PROPS = ['ushift', 'vshift', 'wshift', 'arho_shift']
 OUTPUT_PROPS = ['x', 'y', 'u', 'v', 'rho', 'p', 'm', 'h', 'pid', 'gid', 'tag']
 # The Verlet history and the rates of the last evaluation, which the next
 # step uses: with them any output file restarts the run exactly
@@ -526,15 +530,22 @@ class ReaerationScheme(Scheme):
                 pairwise.append(XSPHCorrection(dest=name, sources=same_phase,
                                                eps=self.xsph_eps))
                 if name == self.air and self.air_shifting:
-                    # after XSPH, which zeroes ax
-                    pairwise.append(FickianShifting(
-                        dest=name, sources=everything, A=self.air_shifting))
+                    # after XSPH, which zeroes ax; the shifts come from
+                    # the group before
+                    pairwise.append(ShiftedContinuity(
+                        dest=name, sources=[name]))
                 if name == water and self.oxygen:
                     pairwise.extend(self._oxygen_equations(moving=True))
                 pairwise.append(TimeStepCriteria(dest=name,
                                                  sources=everything))
         else:
             pairwise.extend(self._oxygen_equations(moving=False))
+        if self.hydrodynamics and self.air_phase and self.air_shifting:
+            # every shift before the step's pass, which needs the
+            # neighbours' (real=False: those of remote particles too)
+            groups.append(Group(equations=[FickianShifting(
+                dest=self.air, sources=everything, A=self.air_shifting)],
+                real=False))
         groups.append(Group(equations=pairwise))
         return groups
 
@@ -578,6 +589,9 @@ class ReaerationScheme(Scheme):
         props = list(HYDRO_PROPS)
         if name in self.waters and self.oxygen:
             props += DO_PROPS
+        if name in self.airs and self.air_shifting and self.hydrodynamics:
+            # the buffers too: particles move between them and the air
+            props += SHIFT_PROPS
         return props
 
     def stores_rates(self, particles):

@@ -70,7 +70,8 @@ class AirDuct(Application):
     The air starts at rest, and the air beyond x_out moves into the outlet
     buffer at the first step with its velocity, 0 (as in the scenes).
     ``outlet`` is 'pressure' or 'zero-gradient'
-    (:class:`sphreaer_pysph.inflow.FlowBoundaries`). No gravity."""
+    (:class:`sphreaer_pysph.inflow.FlowBoundaries`); ``air_shifting`` the
+    scheme's option. No gravity."""
     dp = 0.005
     H = 0.04
     U = 1.0
@@ -78,14 +79,16 @@ class AirDuct(Application):
     buffer_columns = 4
     outlet_columns = 5
 
-    def __init__(self, outlet, **kw):
+    def __init__(self, outlet, air_shifting=None, **kw):
         self.outlet = outlet
+        self.air_shifting = air_shifting
         super(AirDuct, self).__init__(**kw)
 
     def create_scheme(self):
         return ReaerationScheme(water='water', air='air', solids=['wall'],
                                 air_buffers=['air_inlet', 'air_outlet'],
-                                dim=2, dp=self.dp, gy=0.0, oxygen=False)
+                                dim=2, dp=self.dp, gy=0.0, oxygen=False,
+                                air_shifting=self.air_shifting)
 
     def configure_scheme(self):
         self.scheme.configure_solver(tf=0.02, pfreq=10**9,

@@ -30,13 +30,14 @@ from sphreaer_pysph.eos import TaitEOSBackground
 from sphreaer_pysph.momentum import (
     BodyForce, Cohesion, ContinuityEquation, DensityDiffusion,
     FickianShifting, MonaghanArtificialViscosity, PressureGradientSinglePhase,
-    PressureGradientTwoPhase, XSPHCorrection,
+    PressureGradientTwoPhase, ShiftedContinuity, XSPHCorrection,
 )
 from sphreaer_pysph.oxygen import (
     DOAdvection, DODiffusion, FluidNeighbourCount, InterfacialSource,
 )
 from sphreaer_pysph.scheme import (
-    DO_PROPS, FLUID_WALL_PROPS, HYDRO_PROPS, WALL_PROPS, ReaerationScheme,
+    DO_PROPS, FLUID_WALL_PROPS, HYDRO_PROPS, SHIFT_PROPS, WALL_PROPS,
+    ReaerationScheme,
 )
 from sphreaer_pysph.timestep import TimeStepCriteria
 
@@ -130,7 +131,7 @@ def make_state(seed=12345):
 def make_arrays(state):
     """PySPH particle arrays (with every property the model uses) from the
     state; the state itself is copied, never shared."""
-    props = {'water': HYDRO_PROPS + DO_PROPS, 'air': HYDRO_PROPS,
+    props = {'water': HYDRO_PROPS + DO_PROPS, 'air': HYDRO_PROPS + SHIFT_PROPS,
              'wall': WALL_PROPS}
     arrays = {}
     for name in ALL:
@@ -329,6 +330,21 @@ def ref_shifting(state, dest, sources, A):
     gcx = np.sum(vol*P['gx'], axis=1)
     gcy = np.sum(vol*P['gy'], axis=1)
     return -A*d['h']*speed*gcx, -A*d['h']*speed*gcy
+
+
+def ref_shifted_continuity(state, dest, sources, A):
+    """eq. (4) with the shift in the velocity of the paths: rho_i sum_j
+    m_j/rho_j (du_i - du_j) . grad_i W_ij over every source, du = the shift
+    of ref_shifting for dest (the only array shifted), 0 for the others."""
+    P = pairs(state, dest, sources)
+    d, s = state[dest], P['s']
+    dux, duy = ref_shifting(state, dest, sources, A)
+    sux, suy = [np.concatenate([du if n == dest else 0*state[n]['x']
+                                for n in sources]) for du in (dux, duy)]
+    vol = s['m']/s['rho']
+    return d['rho']*np.sum(vol*((dux[:, None] - sux[None, :])*P['gx'] +
+                                (duy[:, None] - suy[None, :])*P['gy']),
+                           axis=1)
 
 
 def ref_do_advection(state):
@@ -770,19 +786,47 @@ def test_scheme_builds_density_diffusion_only_when_asked():
 
 
 def test_fickian_shifting(state):
-    """FickianShifting (not in the paper) adds its shift velocity to the
-    position rate (ax, ay) of the air, over every neighbour."""
+    """FickianShifting (not in the paper): the air's shift velocity
+    (ushift, vshift) over every neighbour, and the density rate of its own
+    part, rho_i du_i . grad C_i (arho_shift)."""
     arrays = make_arrays(state)
     air = arrays['air']
-    ax0 = np.linspace(-1.0, 1.0, air.get_number_of_particles())
-    air.ax[:] = ax0
-    air.ay[:] = -ax0
     evaluate(arrays, [FickianShifting(dest='air', sources=list(ALL),
                                       A=2.0)])
     rx, ry = ref_shifting(state, 'air', list(ALL), 2.0)
     assert np.max(np.abs(rx)) > 0.0 and np.max(np.abs(ry)) > 0.0
-    assert_close(get(air, 'ax') - ax0, rx, 'air ax (shifting)')
-    assert_close(get(air, 'ay') + ax0, ry, 'air ay (shifting)')
+    assert_close(get(air, 'ushift'), rx, 'air ushift')
+    assert_close(get(air, 'vshift'), ry, 'air vshift')
+    P = pairs(state, 'air', list(ALL))
+    vol = P['s']['m']/P['s']['rho']
+    own = state['air']['rho']*(rx*np.sum(vol*P['gx'], axis=1) +
+                               ry*np.sum(vol*P['gy'], axis=1))
+    assert np.all(own <= 0.0)        # a shift goes down the gradient
+    assert_close(get(air, 'arho_shift'), own, 'air arho_shift')
+
+
+def test_shifted_continuity(state):
+    """ShiftedContinuity, after FickianShifting in a group of its own (as
+    the scheme builds them): the shift added to the position rate and eq.
+    (4) with the shift in the paths' velocity added to the density rate,
+    against the full NumPy sum over every neighbour."""
+    arrays = make_arrays(state)
+    air = arrays['air']
+    base = np.linspace(-1.0, 1.0, air.get_number_of_particles())
+    air.ax[:] = base
+    air.ay[:] = -base
+    air.arho[:] = 2.0*base
+    evaluate(arrays, [
+        Group(equations=[FickianShifting(dest='air', sources=list(ALL),
+                                         A=2.0)]),
+        Group(equations=[ShiftedContinuity(dest='air', sources=['air'])]),
+    ])
+    rx, ry = ref_shifting(state, 'air', list(ALL), 2.0)
+    assert_close(get(air, 'ax') - base, rx, 'air ax (shift)')
+    assert_close(get(air, 'ay') + base, ry, 'air ay (shift)')
+    ref = ref_shifted_continuity(state, 'air', list(ALL), 2.0)
+    assert np.max(np.abs(ref)) > 0.0
+    assert_close(get(air, 'arho') - 2.0*base, ref, 'air arho (shift)')
 
 
 def test_fickian_shifting_moves_a_particle_back_into_its_lattice():
@@ -802,12 +846,12 @@ def test_fickian_shifting_moves_a_particle_back_into_its_lattice():
     d['y'][centre] += offset[1]
     d['u'][centre + 2] = 0.0         # at rest, two sites to the right
     pa = get_particle_array(name='air', **d)
-    for prop in HYDRO_PROPS:
+    for prop in HYDRO_PROPS + SHIFT_PROPS:
         if prop not in pa.properties:
             pa.add_property(prop)
     evaluate({'air': pa}, [FickianShifting(dest='air', sources=['air'],
                                            A=2.0)])
-    ax, ay = get(pa, 'ax'), get(pa, 'ay')
+    ax, ay = get(pa, 'ushift'), get(pa, 'vshift')
     assert_close(np.column_stack([ax, ay]), np.column_stack(
         ref_shifting({'air': d}, 'air', ['air'], 2.0)), 'shift, lattice')
     shift = np.array([ax[centre], ay[centre]])
@@ -824,26 +868,41 @@ def test_fickian_shifting_moves_a_particle_back_into_its_lattice():
 
 
 def test_scheme_builds_air_shifting_only_when_asked():
+    """The shift in a group of its own before the step's (over every
+    neighbour, remote particles included), its position and density rates
+    in the step's group after the air's XSPH correction, which zeroes ax;
+    the shift's properties on the air's arrays only, and only when asked."""
     def shifts(**kw):
         scheme = ReaerationScheme(water='water', air='air', solids=['wall'],
                                   dim=2, dp=DP, water_buffers=['inlet'],
                                   air_buffers=['air_inlet'], **kw)
-        groups = scheme.get_equations()
-        return scheme, groups[-1].equations
-    _, eqs = shifts()
-    assert not any(isinstance(eq, FickianShifting) for eq in eqs)
-    scheme, eqs = shifts(air_shifting=2.0)
-    found = [(k, eq) for k, eq in enumerate(eqs)
-             if isinstance(eq, FickianShifting)]
-    assert len(found) == 1
-    k, eq = found[0]
+        return scheme, scheme.get_equations()
+
+    def found(groups, cls):
+        return [(g, k, eq) for g, group in enumerate(groups)
+                for k, eq in enumerate(group.equations)
+                if isinstance(eq, cls)]
+    scheme, groups = shifts()
+    assert not found(groups, FickianShifting)
+    assert not found(groups, ShiftedContinuity)
+    assert not set(SHIFT_PROPS) & set(scheme.required_properties('air'))
+    scheme, groups = shifts(air_shifting=2.0)
+    (g, _, eq), = found(groups, FickianShifting)
+    assert g == len(groups) - 2 and len(groups[g].equations) == 1
+    assert groups[g].real is False
     assert eq.dest == 'air' and eq.A == 2.0
     assert sorted(eq.sources) == sorted(['water', 'inlet', 'air',
                                          'air_inlet', 'wall'])
-    # after the air's XSPH correction, which zeroes ax
-    xsph = [j for j, e in enumerate(eqs)
+    (g, k, eq), = found(groups, ShiftedContinuity)
+    assert g == len(groups) - 1
+    assert eq.dest == 'air' and eq.sources == ['air']
+    xsph = [j for j, e in enumerate(groups[g].equations)
             if isinstance(e, XSPHCorrection) and e.dest == 'air']
     assert xsph and xsph[0] < k
+    for name in ('air', 'air_inlet'):
+        assert set(SHIFT_PROPS) <= set(scheme.required_properties(name))
+    for name in ('water', 'inlet', 'wall'):
+        assert not set(SHIFT_PROPS) & set(scheme.required_properties(name))
     from sphreaer_pysph.errors import InputError
     with pytest.raises(InputError, match='air_shifting'):
         shifts(air_shifting=-1.0)

@@ -260,3 +260,27 @@ def test_air_duct_outlet(tmp_path, outlet):
     else:
         assert left == 0.0
         assert excess > surge
+
+
+def test_air_duct_outlet_with_shifting(tmp_path):
+    """The air duct above with the particle shifting of the air
+    (``air_shifting=2``) keeps its air like the duct without it. Measured
+    at 0.02 s: 414 air particles with the shift against 434 without, the
+    median pressure 243 Pa below p_b. Before the shift moved the density
+    with the particle (momentum.ShiftedContinuity) the air ran to the
+    outlet at 15 m/s within 10 ms and 120 were left: the bound, 90 % of
+    the unshifted duct's particles, lies between the two."""
+    from flow_apps import AirDuct
+    count = {}
+    for A in (None, 2.0):
+        app = AirDuct('pressure', air_shifting=A, fname='duct')
+        out = tmp_path/('shift%s' % A)
+        app.run(['-d', str(out), '-q'])
+        air = load(get_files(str(out))[-1])['arrays']['air']
+        s = app.scheme
+        count[A] = len(air.x)
+        excess = np.median(air.p) - s.background_pressure
+        print('air_shifting %s: %d air particles, median p - p_b %.0f Pa'
+              % (A, count[A], excess))
+        assert abs(excess) < s.rho0_air*s.c_air*app.U
+    assert count[2.0] > 0.9*count[None]
