@@ -42,8 +42,11 @@ film stalls; it was never run. The levers, each against that baseline:
 * the air's order: the paper's air against a particle shifting of it,
   A = 2 (not in the paper, docs/theory.md reading 21), alone and with CFL
   0.3: from the 1.44 s state of the cfl0.3 case, which blew up at 1.47 s
-  with its air disordered, the shifting ran on past 1.5 s with the air's
-  time step about twice that case's (stop 28);
+  with its air disordered, the first form of the shifting ran on past 1.5
+  s with the air's time step about twice that case's (stop 28), but it
+  drained the air from the duct; the second form, whose density moves
+  with the particle (stop 29), keeps the air and did not survive that
+  restart: the cases ask what it does from the start;
 * the artificial viscosity: alpha = 0.1 against 0.01, the two ends of the
   paper's range (docs/validation.md). The integrator itself is not a
   lever: the one-evaluation kick-drift-kick went unstable (docs/theory.md
