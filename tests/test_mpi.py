@@ -347,15 +347,19 @@ def test_blow_up_on_one_rank_stops_every_rank(tmp_path):
 # ---------------------------------------------------------------------------
 # A spillway scene on 2 ranks: both phases' inflow and outlet buffers.
 
-@pytest.mark.parametrize('walls', ['dynamic', 'fluid'])
-def test_cheng_scene_on_two_ranks(tmp_path, walls):
+@pytest.mark.parametrize('walls, extra', [
+    ('dynamic', []), ('fluid', []), ('dynamic', ['--air-shifting', '2'])],
+    ids=['dynamic', 'fluid', 'dynamic-shifting'])
+def test_cheng_scene_on_two_ranks(tmp_path, walls, extra):
     """The Cheng scene (dp = 0.008, 3 ms: warm-started water reaches the
     outlet, air leaves there) on 2 ranks against 1: the same particles per
     array, the same water and air mass and DO content (1e-8), the mass
     budgets of both phases closed, and the outlet particles moving along
     the floor (v = 0), which they only do if the new ones are found among
     the ghosts correctly. Both wall pressures: 'fluid' extrapolates on the
-    ghost walls too (docs/scenes.md)."""
+    ghost walls too (docs/scenes.md). With the air's shifting, whose
+    group of its own runs on the remote particles too (real=False), so
+    that the step's group finds the shifts of every neighbour."""
     if not os.path.exists(SCRIPT):
         pytest.skip('console script %s not installed' % SCRIPT)
     from pysph.solver.utils import get_files, load
@@ -366,7 +370,7 @@ def test_cheng_scene_on_two_ranks(tmp_path, walls):
     # flow these tolerances were measured on, and fewer particles.
     args = ['run', 'cheng_spillway', '--dp', '0.008', '--tf', '0.003',
             '--output-interval', '0.001', '-q', '--wall-pressure', walls,
-            '--warm-start-film', 'skimming', '--reading', 'printed']
+            '--warm-start-film', 'skimming', '--reading', 'printed'] + extra
     out = {}
     for ranks in (1, RANKS):
         d = tmp_path/('r%d' % ranks)
