@@ -1,0 +1,4 @@
+# ChengCost's cfl0.3_shift2 case (studies/accuracy_cost.py) with the second form of the shifting (the density follows the shift, commit 5307f2c), started from t = 0 in stop 29 and parked at t = 0.12 s (step 19,772; about 3,400 s of wall time, one thread at nice 19 beside CI).
+# unpark: scripts/park_run.sh --unpark accuracy_cost_cfl0.3_shift2 outputs/accuracy_cost/accuracy_cost/cfl0.3_shift2
+# then continue with the command below (or python studies/accuracy_cost.py ChengCost, whose command it is)
+cd /work/main && OMP_NUM_THREADS=1 OMP_WAIT_POLICY=passive .venv/bin/sphreaer run cheng_spillway --continue --sigma-K 500 --theta 0.6691 --tf 3 --output-interval 0.02 --average-from 2.6 --dp=0.008 --warm-start-film=viscous --wall-pressure=dynamic --cfl=0.3 --air-shifting=2.0 -d outputs/accuracy_cost/accuracy_cost/cfl0.3_shift2 >> outputs/accuracy_cost/accuracy_cost/cfl0.3_shift2.log 2>&1
