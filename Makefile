@@ -23,7 +23,7 @@ PIP    := $(PY) -m pip
 STAMP  := $(VENV)/.installed
 
 PACKAGES := "numpy>=2,<2.4" cython pysph==1.0b2 cyarray compyle h5py \
-            matplotlib pytest mpi4py automan pyopencl
+            matplotlib pytest pytest-xdist mpi4py automan pyopencl
 # Debian packages: a C++ compiler, MPI (for mpi4py) and PoCL (OpenCL on the
 # CPU, for the OpenCL tests).
 SYSTEM_PACKAGES := build-essential libopenmpi-dev openmpi-bin \
@@ -60,8 +60,14 @@ $(STAMP): setup.py Makefile | system
 parallel: $(STAMP)
 	scripts/install_parallel.sh $(VENV)
 
+# pytest-xdist workers, each running whole test files (a file's module
+# fixtures run once), longest first (tests/conftest.py). Two on a 2-core
+# machine compile one equation set while the other worker simulates.
+TEST_WORKERS ?= auto
+
 test: $(STAMP)
-	OMP_WAIT_POLICY=$${OMP_WAIT_POLICY:-passive} $(PY) -m pytest -q tests
+	OMP_WAIT_POLICY=$${OMP_WAIT_POLICY:-passive} $(PY) -m pytest -q \
+	    -n $(TEST_WORKERS) --dist loadfile --no-loadscope-reorder tests
 
 # Passive OpenMP waiting: with spinning threads a 2-core machine that is also
 # running anything else is 10-25x slower than serial (README).

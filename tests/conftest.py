@@ -47,6 +47,24 @@ def opencl_unavailable():
     return None
 
 
+#: Test files that take longest, run first (measured with --durations, 2
+#: workers on 2 cores, stop 31: test_mpi.py ~20 min of the ~75 min of test
+#: time). `make test` runs two pytest-xdist workers, each taking whole
+#: files (--dist loadfile) in this order; a long file started last would
+#: leave one worker running it alone at the end.
+LONGEST_FIRST = ('test_mpi.py',)
+
+
+def pytest_collection_modifyitems(session, config, items):
+    """Move the files of ``LONGEST_FIRST`` to the front (a stable sort: the
+    order within a file and of the other files is kept)."""
+    def rank(item):
+        name = os.path.basename(str(item.fspath))
+        return (LONGEST_FIRST.index(name) if name in LONGEST_FIRST
+                else len(LONGEST_FIRST))
+    items.sort(key=rank)
+
+
 def require_opencl():
     """Skip (or, with SPHREAER_REQUIRE_OPENCL=1, fail) the calling test when
     no OpenCL device is usable."""

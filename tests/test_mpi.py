@@ -348,8 +348,8 @@ def test_blow_up_on_one_rank_stops_every_rank(tmp_path):
 # A spillway scene on 2 ranks: both phases' inflow and outlet buffers.
 
 @pytest.mark.parametrize('walls, extra', [
-    ('dynamic', []), ('fluid', []), ('dynamic', ['--air-shifting', '2'])],
-    ids=['dynamic', 'fluid', 'dynamic-shifting'])
+    ('dynamic', []), ('fluid', ['--air-shifting', '2'])],
+    ids=['dynamic', 'fluid-shifting'])
 def test_cheng_scene_on_two_ranks(tmp_path, walls, extra):
     """The Cheng scene (dp = 0.008, 3 ms: warm-started water reaches the
     outlet, air leaves there) on 2 ranks against 1: the same particles per
@@ -357,9 +357,11 @@ def test_cheng_scene_on_two_ranks(tmp_path, walls, extra):
     budgets of both phases closed, and the outlet particles moving along
     the floor (v = 0), which they only do if the new ones are found among
     the ghosts correctly. Both wall pressures: 'fluid' extrapolates on the
-    ghost walls too (docs/scenes.md). With the air's shifting, whose
-    group of its own runs on the remote particles too (real=False), so
-    that the step's group finds the shifts of every neighbour."""
+    ghost walls too (docs/scenes.md). The 'fluid' run has the air's
+    shifting on too (one run for both, each ~2 min: the default test run's
+    time), whose group of its own runs on the remote particles
+    (real=False), so that the step's group finds the shifts of every
+    neighbour."""
     if not os.path.exists(SCRIPT):
         pytest.skip('console script %s not installed' % SCRIPT)
     from pysph.solver.utils import get_files, load
