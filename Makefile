@@ -61,8 +61,9 @@ parallel: $(STAMP)
 	scripts/install_parallel.sh $(VENV)
 
 # pytest-xdist workers, each running whole test files (a file's module
-# fixtures run once), longest first (tests/conftest.py). Two on a 2-core
-# machine compile one equation set while the other worker simulates.
+# fixtures run once), longest first (tests/conftest.py). On 2 cores the
+# gain is small, 45 against 50 minutes (docs/performance.md): the tests are
+# CPU-bound already; more cores, more gain.
 TEST_WORKERS ?= auto
 
 test: $(STAMP)

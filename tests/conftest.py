@@ -48,8 +48,8 @@ def opencl_unavailable():
 
 
 #: Test files that take longest, run first (measured with --durations, 2
-#: workers on 2 cores, stop 31: test_mpi.py ~20 min of the ~75 min of test
-#: time). `make test` runs two pytest-xdist workers, each taking whole
+#: workers on 2 cores, stop 31: test_mpi.py 1,652 s of the 4,932 s of test
+#: time, docs/performance.md). `make test` runs two pytest-xdist workers, each taking whole
 #: files (--dist loadfile) in this order; a long file started last would
 #: leave one worker running it alone at the end.
 LONGEST_FIRST = ('test_mpi.py',)

@@ -409,8 +409,9 @@ def test_cheng_scene_on_two_ranks(tmp_path, walls, extra):
     assert a1['outlet'][0] > 0 and a1['air_outlet'][0] > 0
     assert np.all(a2['outlet'][2] == 0.0)
     # With 'fluid' the walls' pressure of both runs, wall particle by wall
-    # particle: measured 0.12 Pa apart at most (range -1.1e4..2.2e4 Pa, the
-    # round-off of two runs in this flow); a ghost wall missing fluid
+    # particle: measured 0.12 Pa apart at most, 0.14 Pa with the air's
+    # shifting on (range -1.1e4..2.2e4 Pa, the round-off of two runs in
+    # this flow); a ghost wall missing fluid
     # neighbours would be off by the pressure itself. (The dynamic walls
     # integrate their density, and c0^2 turns its round-off into up to
     # 18.5 Pa, measured; nothing extrapolates there.)
