@@ -49,9 +49,10 @@ def opencl_unavailable():
 
 #: Test files that take longest, run first (measured with --durations, 2
 #: workers on 2 cores, stop 31: test_mpi.py 1,652 s of the 4,932 s of test
-#: time, docs/performance.md). `make test` runs two pytest-xdist workers, each taking whole
-#: files (--dist loadfile) in this order; a long file started last would
-#: leave one worker running it alone at the end.
+#: time, docs/performance.md). `make test` runs one pytest-xdist worker per
+#: core, each taking whole files (--dist loadfile) in collection order
+#: (--no-loadscope-reorder); a long file started last would leave one
+#: worker running it alone at the end. xdist has no option for this.
 LONGEST_FIRST = ('test_mpi.py',)
 
 
@@ -59,7 +60,7 @@ def pytest_collection_modifyitems(session, config, items):
     """Move the files of ``LONGEST_FIRST`` to the front (a stable sort: the
     order within a file and of the other files is kept)."""
     def rank(item):
-        name = os.path.basename(str(item.fspath))
+        name = item.path.name
         return (LONGEST_FIRST.index(name) if name in LONGEST_FIRST
                 else len(LONGEST_FIRST))
     items.sort(key=rank)

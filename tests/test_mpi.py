@@ -358,10 +358,10 @@ def test_cheng_scene_on_two_ranks(tmp_path, walls, extra):
     the floor (v = 0), which they only do if the new ones are found among
     the ghosts correctly. Both wall pressures: 'fluid' extrapolates on the
     ghost walls too (docs/scenes.md). The 'fluid' run has the air's
-    shifting on too (one run for both, each ~2 min: the default test run's
-    time), whose group of its own runs on the remote particles
-    (real=False), so that the step's group finds the shifts of every
-    neighbour."""
+    shifting on too (one pair of runs for both, to save one of the default
+    test run's longest tests), whose group of its own runs on the remote
+    particles (real=False), so that the step's group finds the shifts of
+    every neighbour."""
     if not os.path.exists(SCRIPT):
         pytest.skip('console script %s not installed' % SCRIPT)
     from pysph.solver.utils import get_files, load
@@ -411,8 +411,8 @@ def test_cheng_scene_on_two_ranks(tmp_path, walls, extra):
     # With 'fluid' the walls' pressure of both runs, wall particle by wall
     # particle: measured 0.12 Pa apart at most, 0.14 Pa with the air's
     # shifting on (range -1.1e4..2.2e4 Pa, the round-off of two runs in
-    # this flow); a ghost wall missing fluid
-    # neighbours would be off by the pressure itself. (The dynamic walls
+    # this flow); a ghost wall missing fluid neighbours would be off by
+    # the pressure itself. (The dynamic walls
     # integrate their density, and c0^2 turns its round-off into up to
     # 18.5 Pa, measured; nothing extrapolates there.)
     if walls == 'fluid':
