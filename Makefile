@@ -60,15 +60,23 @@ $(STAMP): setup.py Makefile | system
 parallel: $(STAMP)
 	scripts/install_parallel.sh $(VENV)
 
-# pytest-xdist workers, each running whole test files (a file's module
-# fixtures run once), longest first (tests/conftest.py). On 2 cores the
-# gain is small, 45 against 50 minutes (docs/performance.md): the tests are
-# CPU-bound already; more cores, more gain.
+# Two pytest runs. First the MPI tests (marker mpi), alone in one process:
+# their two ranks poll for each other's messages, and beside another busy
+# process a step of the 2-rank dam break took 250 ms against 8 ms serial
+# (ci32, docs/performance.md). Then the rest, in pytest-xdist workers (one
+# per core; TEST_WORKERS=1 for one), each running whole test files (a
+# file's module fixtures run once), the longest first (tests/conftest.py).
+# Both always run; the target fails if either does.
 TEST_WORKERS ?= auto
+TEST_MARKS   := not slow and not validation
 
 test: $(STAMP)
-	OMP_WAIT_POLICY=$${OMP_WAIT_POLICY:-passive} $(PY) -m pytest -q \
-	    -n $(TEST_WORKERS) --dist loadfile --no-loadscope-reorder tests
+	export OMP_WAIT_POLICY=$${OMP_WAIT_POLICY:-passive}; \
+	$(PY) -m pytest -q -m "mpi and $(TEST_MARKS)" tests; mpi=$$?; \
+	$(PY) -m pytest -q -n $(TEST_WORKERS) --dist loadfile \
+	    --no-loadscope-reorder -m "not mpi and $(TEST_MARKS)" tests; \
+	rest=$$?; echo "make test: MPI tests exit $$mpi, the others exit $$rest"; \
+	test $$mpi = 0 && test $$rest = 0
 
 # Passive OpenMP waiting: with spinning threads a 2-core machine that is also
 # running anything else is 10-25x slower than serial (README).

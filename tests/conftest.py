@@ -48,12 +48,13 @@ def opencl_unavailable():
 
 
 #: Test files that take longest, run first (measured with --durations, 2
-#: workers on 2 cores, stop 31: test_mpi.py 1,652 s of the 4,932 s of test
-#: time, docs/performance.md). `make test` runs one pytest-xdist worker per
-#: core, each taking whole files (--dist loadfile) in collection order
-#: (--no-loadscope-reorder); a long file started last would leave one
+#: workers on 2 cores, stop 31: docs/performance.md). `make test` runs the
+#: MPI tests (test_mpi.py) alone first, then the rest in one pytest-xdist
+#: worker per core, each taking whole files (--dist loadfile) in collection
+#: order (--no-loadscope-reorder); a long file started last would leave one
 #: worker running it alone at the end. xdist has no option for this.
-LONGEST_FIRST = ('test_mpi.py',)
+LONGEST_FIRST = ('test_hydrostatic.py', 'test_scenes.py',
+                 'test_stability.py', 'test_inflow.py')
 
 
 def pytest_collection_modifyitems(session, config, items):
