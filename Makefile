@@ -66,14 +66,16 @@ parallel: $(STAMP)
 # (ci32, docs/performance.md). Then the rest, in pytest-xdist workers (one
 # per core; TEST_WORKERS=1 for one), each running whole test files (a
 # file's module fixtures run once), the longest first (tests/conftest.py).
-# Both always run; the target fails if either does.
+# Both always run; the target fails if either does. Each prints its
+# slowest tests (--durations), so that a CI log shows where the time went.
 TEST_WORKERS ?= auto
 TEST_MARKS   := not slow and not validation
 
 test: $(STAMP)
 	export OMP_WAIT_POLICY=$${OMP_WAIT_POLICY:-passive}; \
-	$(PY) -m pytest -q -m "mpi and $(TEST_MARKS)" tests; mpi=$$?; \
-	$(PY) -m pytest -q -n $(TEST_WORKERS) --dist loadfile \
+	$(PY) -m pytest -q --durations=10 -m "mpi and $(TEST_MARKS)" tests; \
+	mpi=$$?; \
+	$(PY) -m pytest -q --durations=25 -n $(TEST_WORKERS) --dist loadfile \
 	    --no-loadscope-reorder -m "not mpi and $(TEST_MARKS)" tests; \
 	rest=$$?; echo "make test: MPI tests exit $$mpi, the others exit $$rest"; \
 	test $$mpi = 0 && test $$rest = 0
