@@ -62,8 +62,8 @@ parallel: $(STAMP)
 
 # Two pytest runs. First the MPI tests (marker mpi), alone in one process:
 # their two ranks poll for each other's messages, and beside another busy
-# process a step of the 2-rank dam break took 250 ms against 8 ms serial
-# (ci32, docs/performance.md). Then the rest, in pytest-xdist workers (one
+# process the 2-rank dam break took 256 s for the 1,000 steps that take 8 s
+# serial (stop 32, docs/performance.md). Then the rest, in xdist workers (one
 # per core; TEST_WORKERS=1 for one), each running whole test files (a
 # file's module fixtures run once), the longest first (tests/conftest.py).
 # Both always run; the target fails if either does. Each prints its
