@@ -61,13 +61,15 @@ parallel: $(STAMP)
 	scripts/install_parallel.sh $(VENV)
 
 # Two pytest runs. First the MPI tests (marker mpi), alone in one process:
-# their two ranks poll for each other's messages, and beside another busy
-# process the 2-rank dam break took 256 s for the 1,000 steps that take 8 s
-# serial (stop 32, docs/performance.md). Then the rest, in xdist workers (one
-# per core; TEST_WORKERS=1 for one), each running whole test files (a
-# file's module fixtures run once), the longest first (tests/conftest.py).
+# beside another busy process the 2-rank dam break took 256 s for the
+# 1,000 steps that take 8 s serial (stop 32, docs/performance.md). Then the
+# rest, in xdist workers (one per core; TEST_WORKERS=1 for one), each
+# running whole test files (a file's module fixtures run once), the longest
+# first (tests/conftest.py).
 # Both always run; the target fails if either does. Each prints its
 # slowest tests (--durations), so that a CI log shows where the time went.
+# TEST_MARKS repeats pytest.ini's selection: a -m on the command line
+# replaces the one in its addopts.
 TEST_WORKERS ?= auto
 TEST_MARKS   := not slow and not validation
 
