@@ -7,7 +7,7 @@ setup(
                 'oxygen (Wan et al. 2017) as a PySPH plugin',
     packages=['sphreaer_pysph', 'sphreaer_pysph.examples'],
     package_dir={'sphreaer_pysph.examples': 'examples'},
-    package_data={'sphreaer_pysph': ['data/*.json']},
+    package_data={'sphreaer_pysph': ['data/*.json', '*.pyx']},
     python_requires='>=3.10',
     install_requires=['pysph==1.0b2', 'numpy>=2,<2.4', 'cyarray', 'compyle',
                       'h5py', 'matplotlib', 'mpi4py'],

@@ -19,6 +19,7 @@ from pysph.solver.application import Application
 from sphreaer_pysph import ReaerationScheme
 from sphreaer_pysph.errors import InputError
 from sphreaer_pysph.guard import BlowUpGuard
+from sphreaer_pysph.nnps import Search2D
 from sphreaer_pysph.particles import (hydrostatic_water_density, lattice,
                                       make_phase)
 
@@ -47,7 +48,7 @@ def martin_moyce():
     return t[order], z[order]
 
 
-class DamBreak(Application):
+class DamBreak(Search2D, Application):
     def initialize(self):
         self.a = 0.1
         self.column_height = 0.2
@@ -61,6 +62,7 @@ class DamBreak(Application):
         group.add_argument('--T-final', dest='T_final', type=float,
                            default=2.5,
                            help='Final time in units of sqrt(a/2g).')
+        self.add_search_option(group)
 
     def consume_user_options(self):
         self.dp = self.options.dp

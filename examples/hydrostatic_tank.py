@@ -12,11 +12,12 @@ from pysph.solver.application import Application
 from sphreaer_pysph import ReaerationScheme
 from sphreaer_pysph.errors import InputError
 from sphreaer_pysph.guard import BlowUpGuard
+from sphreaer_pysph.nnps import Search2D
 from sphreaer_pysph.particles import (hydrostatic_water_density, lattice,
                                       make_phase)
 
 
-class HydrostaticTank(Application):
+class HydrostaticTank(Search2D, Application):
     def initialize(self):
         self.width = 0.2
         self.water_depth = 0.1
@@ -28,6 +29,7 @@ class HydrostaticTank(Application):
                            help='Particle spacing (m).')
         group.add_argument('--tf-tank', dest='tf_tank', type=float,
                            default=0.5, help='Final time (s).')
+        self.add_search_option(group)
 
     def consume_user_options(self):
         self.dp = self.options.dp

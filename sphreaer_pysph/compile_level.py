@@ -56,9 +56,17 @@ def use_fast_compile():
         ec = [f for f in ec if not f.startswith('-O')] + FAST_FLAGS
         return ec, el
 
+    cls._sphreaer_unpatched = (init, extra_args)
     cls.__init__ = __init__
     cls._get_extra_args = _get_extra_args
     cls._sphreaer_fast = True
+
+
+def unpatched(cls):
+    """compyle's own ``ExtModule.__init__`` and ``_get_extra_args`` (those
+    of PySPH's flags), patched or not."""
+    return getattr(cls, '_sphreaer_unpatched',
+                   (cls.__init__, cls._get_extra_args))
 
 
 def apply_from_environment():

@@ -45,6 +45,7 @@ from .errors import InputError
 from .geometry import cell_lattice, duct_lid
 from .guard import BlowUpGuard, read_blow_up
 from .inflow import FlowBoundaries
+from .nnps import Search2D
 from .particles import hydrostatic_water_density, make_phase
 from .scheme import ReaerationScheme
 
@@ -231,7 +232,7 @@ def git_commit():
 CRASHING_NNPS = ('sfc', 'strat_sfc')
 
 
-class SpillwayScene(Application):
+class SpillwayScene(Search2D, Application):
     """A spillway with a steady two-phase inflow and an outflow (module
     docstring). Subclasses set the class attributes below and
     :meth:`make_geometry`."""
@@ -330,6 +331,7 @@ class SpillwayScene(Application):
                            default=None,
                            help='Start of the time averages of the probes '
                            '(s); default: the last 40%% of the run.')
+        self.add_search_option(group)
 
     def consume_user_options(self):
         o = self.options
