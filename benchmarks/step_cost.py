@@ -12,6 +12,11 @@ the compiled code cached:
   fluid array), its default PECIntegrator (also one evaluation per step:
   predict, evaluate, correct).
 
+Both with PySPH's linked-list neighbour search (``--pysph-search``), as
+issue 5's P1 and P2 were defined; the same two cases with this package's
+2-D search (sphreaer_pysph/nnps.py, for both: the same neighbours, fewer
+cells visited) are timed too, serial, for the line ``P1 serial-2d-search``.
+
 The evaluations per step are counted in each run (calls of
 ``Integrator.compute_accelerations``), not assumed.
 
@@ -26,6 +31,7 @@ step, and one line per figure with the ratio last:
     P1 openmp <...>
     P1 openmp-per-evaluation <...>
     P2 <openmp 2 threads speed-up over 1 thread, model>
+    P1 serial-2d-search <model/stock per step, both with the 2-D search>
 """
 import argparse
 import json
@@ -53,16 +59,23 @@ def block(n_target, dp=0.005):
 
 
 def make_app(kind, n_target):
+    """``kind``: 'model' or 'stock', with '-2d' for this package's 2-D
+    search (without, the child gets --pysph-search)."""
     from pysph.solver.application import Application
     from pysph.sph.scheme import WCSPHScheme
     from sphreaer_pysph import ReaerationScheme
+    from sphreaer_pysph.nnps import Search2D
     from sphreaer_pysph.particles import make_phase
+    name, kind = kind, kind.replace('-2d', '')
 
     dp = 0.005
     side, (xf, yf), (xs, ys) = block(n_target, dp)
     water = yf < side/2
 
-    class Bench(Application):
+    class Bench(Search2D, Application):
+        def add_user_options(self, group):
+            self.add_search_option(group)
+
         def create_scheme(self):
             if kind == 'model':
                 return ReaerationScheme(water='water', air='air',
@@ -94,7 +107,7 @@ def make_app(kind, n_target):
             self.scheme.setup_properties(pas)
             return pas
 
-    return Bench(fname=kind)
+    return Bench(fname=name)
 
 
 def run_once(kind, n_target, steps, openmp, threads):
@@ -106,6 +119,8 @@ def run_once(kind, n_target, steps, openmp, threads):
            out, '--max-steps', str(steps), '--disable-output', '-q']
     if openmp:
         cmd.append('--openmp')
+    if not kind.endswith('-2d'):
+        cmd.append('--pysph-search')
     subprocess.run(cmd, check=True, env=env, stdout=subprocess.DEVNULL,
                    stderr=subprocess.DEVNULL)
     with open(os.path.join(out, kind + '.info')) as f:
@@ -154,7 +169,8 @@ def main():
     n, steps, reps = (5000, 100, 3) if args.quick else (50000, 100, 5)
     labels = {(False, 1): 'serial', (True, 2): 'openmp', (True, 1): 'openmp1'}
     cases = [('model', False, 1), ('stock', False, 1), ('model', True, 2),
-             ('stock', True, 2), ('model', True, 1)]
+             ('stock', True, 2), ('model', True, 1), ('model-2d', False, 1),
+             ('stock-2d', False, 1)]
     runs = round_robin(cases, n, steps, reps)
     for (kind, openmp, threads), r in runs.items():
         print('# %s %s: %.3e s/step, %g evaluations/step (median of %d)'
@@ -175,6 +191,8 @@ def main():
         print('P1 %s %.3f' % (label, ratio))
         print('P1 %s-per-evaluation %.3f' % (label, ratio*evals))
     print('P2 %.3f' % ratios(('model', True, 1), ('model', True, 2)))
+    print('P1 serial-2d-search %.3f' % ratios(('model-2d', False, 1),
+                                              ('stock-2d', False, 1)))
 
 
 if __name__ == '__main__':

@@ -45,7 +45,7 @@ from .errors import InputError
 from .geometry import cell_lattice, duct_lid
 from .guard import BlowUpGuard, read_blow_up
 from .inflow import FlowBoundaries
-from .nnps import Search2D
+from .nnps import Search2D, wanted as search_2d_wanted
 from .particles import hydrostatic_water_density, make_phase
 from .scheme import ReaerationScheme
 
@@ -720,7 +720,10 @@ class SpillwayScene(Search2D, Application):
                  x_in=self.geometry.x_start, x_out=self.x_out,
                  outlet_length=self.outlet_length,
                  outlet_run_out=self.outlet_run_out, openmp=bool(
-                     getattr(self.options, 'with_openmp', False)))
+                     getattr(self.options, 'with_openmp', False)),
+                 neighbour_search=('linked_list_2d'
+                                   if search_2d_wanted(self.options, 2)
+                                   else self.options.nnps))
         return p
 
     # -- post-processing ----------------------------------------------------
