@@ -15,7 +15,8 @@ the compiled code cached:
 Both with PySPH's linked-list neighbour search (``--pysph-search``), as
 issue 5's P1 and P2 were defined; the same two cases with this package's
 2-D search (sphreaer_pysph/nnps.py, for both: the same neighbours, fewer
-cells visited) are timed too, serial, for the line ``P1 serial-2d-search``.
+cells visited) are timed too, serial, for the line ``P1 serial-2d-search``
+(not with --quick, which stays under a minute so).
 
 The evaluations per step are counted in each run (calls of
 ``Integrator.compute_accelerations``), not assumed.
@@ -169,8 +170,9 @@ def main():
     n, steps, reps = (5000, 100, 3) if args.quick else (50000, 100, 5)
     labels = {(False, 1): 'serial', (True, 2): 'openmp', (True, 1): 'openmp1'}
     cases = [('model', False, 1), ('stock', False, 1), ('model', True, 2),
-             ('stock', True, 2), ('model', True, 1), ('model-2d', False, 1),
-             ('stock-2d', False, 1)]
+             ('stock', True, 2), ('model', True, 1)]
+    if not args.quick:
+        cases += [('model-2d', False, 1), ('stock-2d', False, 1)]
     runs = round_robin(cases, n, steps, reps)
     for (kind, openmp, threads), r in runs.items():
         print('# %s %s: %.3e s/step, %g evaluations/step (median of %d)'
@@ -191,8 +193,9 @@ def main():
         print('P1 %s %.3f' % (label, ratio))
         print('P1 %s-per-evaluation %.3f' % (label, ratio*evals))
     print('P2 %.3f' % ratios(('model', True, 1), ('model', True, 2)))
-    print('P1 serial-2d-search %.3f' % ratios(('model-2d', False, 1),
-                                              ('stock-2d', False, 1)))
+    if not args.quick:
+        print('P1 serial-2d-search %.3f' % ratios(('model-2d', False, 1),
+                                                  ('stock-2d', False, 1)))
 
 
 if __name__ == '__main__':
