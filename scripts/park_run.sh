@@ -30,7 +30,11 @@ DEST="$PARK_DIR/$NAME"
 files=$(ls "$RUN_DIR"/*.hdf5 | sort -V)  # -V: PySPH pads the iteration count to 5 digits only
 first=$(echo "$files" | head -1)
 last=$(echo "$files" | tail -1)
-rm -rf "$DEST"; mkdir -p "$DEST"
+# The outputs of an earlier parking go; its command file stays unless the
+# run has one of its own: a run continued from a resume point is started by
+# hand from that file, so its folder has none beside it.
+mkdir -p "$DEST"
+rm -f "$DEST"/*.hdf5 "$DEST/flow_budget.json"
 cp "$first" "$last" "$RUN_DIR/flow_budget.json" "$DEST/"
 for f in "$RUN_DIR.cmd" "$RUN_DIR.sh"; do
     if [ -f "$f" ]; then cp "$f" "$DEST/"; fi

@@ -25,7 +25,7 @@ from pysph.base.nnps_base cimport (
     UINT_MAX
 )
 from pysph.base.linked_list_nnps cimport LinkedListNNPS
-from cyarray.carray cimport UIntArray, IntArray, DoubleArray
+from cyarray.carray cimport UIntArray, IntArray
 
 cdef extern from 'limits.h':
     cdef int INT_MAX
@@ -39,13 +39,17 @@ cdef class LinkedListNNPS2D(LinkedListNNPS):
     # particles when they were binned (empty array: least > greatest)
     cdef IntArray cell_ranges
     cdef int src_lo_x, src_hi_x, src_lo_y, src_hi_y
+    # one layer of cells in z (set at binning): the 2-D path applies
+    cdef bint one_layer
 
     def __cinit__(self, *args, **kw):
-        # LinkedListNNPS.__init__ calls update(), before our __init__ would
+        # LinkedListNNPS.__init__ already calls update(), which fills this
+        # array: __cinit__ is the only hook that runs before it
         self.cell_ranges = IntArray(0)
 
     cpdef update(self):
         LinkedListNNPS.update(self)
+        self.one_layer = self.ncells_per_dim.data[2] == 1
         self._find_cell_ranges()
 
     cdef _find_cell_ranges(self):
@@ -86,10 +90,11 @@ cdef class LinkedListNNPS2D(LinkedListNNPS):
 
     cdef void find_nearest_neighbors(self, size_t d_idx,
                                      UIntArray nbrs) noexcept nogil:
-        cdef int* ncells_per_dim = self.ncells_per_dim.data
-        if ncells_per_dim[2] != 1:
+        if not self.one_layer:
             LinkedListNNPS.find_nearest_neighbors(self, d_idx, nbrs)
             return
+
+        cdef int* ncells_per_dim = self.ncells_per_dim.data
 
         cdef int n_cells = self.n_cells
         cdef int dim = self.dim

@@ -56,3 +56,20 @@ def test_park_fails_on_a_folder_without_outputs(tmp_path):
     empty.mkdir()
     with pytest.raises(subprocess.CalledProcessError):
         _park(empty, 'nothing', park_dir=tmp_path / 'resume')
+
+
+def test_parking_again_replaces_the_outputs_and_keeps_the_command(
+        run_dir, tmp_path):
+    # a continued run has no command file beside its folder: the parked one
+    # (its first-line history included) must survive the next parking
+    park = tmp_path / 'resume'
+    _park(run_dir, 'cheng_x', park_dir=park)
+    (park / 'cheng_x' / 'cheng_x.cmd').write_text('# the command, continued\n')
+    os.remove(tmp_path / 'runs' / 'cheng_x.cmd')
+    (run_dir / 'cheng_spillway_400000.hdf5').write_text('later')
+    _park(run_dir, 'cheng_x', park_dir=park)
+    assert sorted(os.listdir(park / 'cheng_x')) == [
+        'cheng_spillway_00000.hdf5', 'cheng_spillway_400000.hdf5',
+        'cheng_x.cmd', 'flow_budget.json']
+    assert (park / 'cheng_x' / 'cheng_x.cmd').read_text() == \
+        '# the command, continued\n'
