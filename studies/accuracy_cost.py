@@ -4,6 +4,8 @@ of shared/notes/model.md (issue 4), as an automan study.
     python studies/accuracy_cost.py ChengCost       # 3 s per case
     python studies/accuracy_cost.py ChengLeverCost  # 10 ms: the costs only
     python studies/accuracy_cost.py Smoke           # 5 ms: checks the study
+    python studies/accuracy_cost.py table           # ChengCost's table and
+                                                    # plot now, running nothing
 
 automan runs each case once (`-d` its folder under outputs/accuracy_cost/)
 and skips the finished ones; every command carries ``--continue``, so a
@@ -268,6 +270,8 @@ def _write_markdown_table(rows, path, problem, columns, cells):
             b = r['blow_up']
             body = ['blew up at t = %.4g s (step %d): %s' % (
                 b['t'], b['step'], b['cause'])] + ['']*(len(columns) - 1)
+        elif r['failed'] and not r.get('started', True):
+            body = ['not started'] + ['']*(len(columns) - 1)
         elif r['failed']:
             body = ['no results.json (still running or stopped: see its '
                     'log)'] + ['']*(len(columns) - 1)
@@ -289,6 +293,7 @@ def row(case):
     out = dict(name=case.name, params=case.params, blow_up=None)
     if not os.path.exists(path):
         out['failed'] = True
+        out['started'] = os.path.isdir(os.path.dirname(path))
         out['blow_up'] = read_blow_up(os.path.dirname(path))
         return out
     with open(path) as f:
@@ -327,21 +332,27 @@ def write_table(rows, path, problem):
 
 
 def plot(rows, path):
+    """Table 4's mean error against the wall time and against the
+    particle-steps (the cost that does not depend on the machine's load,
+    the threads or the neighbour search of a run's segments)."""
     import matplotlib
     matplotlib.use('Agg')
     from matplotlib import pyplot as plt
     done = [r for r in rows if not r['failed'] and
             r['mean_error'] is not None]
-    fig, ax = plt.subplots(figsize=(6, 4))
-    for r in done:
-        ax.plot(r['wall_time'], 100*r['mean_error'], 'o')
-        ax.annotate(r['name'], (r['wall_time'], 100*r['mean_error']),
-                    fontsize=8)
-    ax.axhline(8.8, color='grey', lw=0.5, label="Wan et al.'s 8.8 %")
-    ax.set_xscale('log')
-    ax.set_xlabel('wall time (s), this 2-core machine')
-    ax.set_ylabel('Table 4 mean |relative error| (%)')
-    ax.legend()
+    fig, axes = plt.subplots(1, 2, figsize=(10, 4), sharey=True)
+    for ax, key, label in (
+            (axes[0], 'wall_time', 'wall time (s), this 2-core machine'),
+            (axes[1], 'particle_steps', 'particle-steps')):
+        for r in done:
+            ax.plot(r[key], 100*r['mean_error'], 'o')
+            ax.annotate(r['name'], (r[key], 100*r['mean_error']),
+                        fontsize=8)
+        ax.axhline(8.8, color='grey', lw=0.5, label="Wan et al.'s 8.8 %")
+        ax.set_xscale('log')
+        ax.set_xlabel(label)
+    axes[0].set_ylabel('Table 4 mean |relative error| (%)')
+    axes[0].legend()
     fig.tight_layout()
     os.makedirs(os.path.dirname(path), exist_ok=True)
     fig.savefig(path, dpi=120)
@@ -349,9 +360,12 @@ def plot(rows, path):
 
 
 if __name__ == '__main__':
-    automator = Automator(
-        simulation_dir=os.path.join(ROOT, 'outputs', 'accuracy_cost'),
-        output_dir=os.path.join(ROOT, 'outputs', 'accuracy_cost',
-                                'figures'),
-        all_problems=[ChengCost, ChengLeverCost, Smoke])
-    automator.run()
+    simulation_dir = os.path.join(ROOT, 'outputs', 'accuracy_cost')
+    output_dir = os.path.join(simulation_dir, 'figures')
+    if sys.argv[1:] == ['table']:
+        # automan would first run every case that has no results yet (days
+        # of them); this tabulates what is recorded or finished now
+        ChengCost(simulation_dir, output_dir).run()
+    else:
+        Automator(simulation_dir=simulation_dir, output_dir=output_dir,
+                  all_problems=[ChengCost, ChengLeverCost, Smoke]).run()

@@ -67,12 +67,21 @@ def test_tables_are_written(tmp_path):
         rec = json.load(f)
     assert '%.1f %%' % (100*rec['table4']['worst_abs']) in a[4]
     assert 'no results.json' in a[5] and 'no results.json' in b[5]
+    unstarted = accuracy_cost.row(_Case(str(tmp_path/'nowhere'), 'x', {}))
+    accuracy_cost.write_table([unstarted], str(tmp_path/'c.md'), problem)
+    assert '| x |  | not started |' in (tmp_path/'c.md').read_text()
     for table in (a, b):
         assert "blew up at t = 0.0085 s (step 2750): non-finite au in " \
             "array 'water'" in table[6]
     # the baseline against itself, and its wall time per second of flow
     assert '| 1.00 |' in b[4]
     assert '%.2f' % (rec['wall_time']/rec['t_end']/3600) in b[4]
+
+
+def test_plot_shows_the_finished_cases(tmp_path):
+    rows = [accuracy_cost.row(c) for c in _cases(tmp_path)]
+    accuracy_cost.plot(rows, str(tmp_path/'fig'/'a.png'))
+    assert (tmp_path/'fig'/'a.png').stat().st_size > 1000
 
 
 def test_cost_study_baseline_is_the_preregistered_3s_run():
@@ -156,9 +165,11 @@ def test_cost_study_recorded_baseline_is_that_command(tmp_path):
     assert base['wall_time'] == rec['wall_time']
 
 
-def test_cost_study_recorded_blow_up_is_that_case(tmp_path):
+def test_cost_study_recorded_cases_are_those_commands(tmp_path):
     """A recorded case besides the baseline is a run of exactly that case's
-    command, at a clean commit, and its row is its blow-up."""
+    command, every segment at a clean commit, and its row is its record:
+    its blow-up where it blew up, else its Table 4 numbers over the
+    study's own averaging window at the study's end time."""
     study = accuracy_cost.ChengCost
 
     class Everything(study):
@@ -173,8 +184,15 @@ def test_cost_study_recorded_blow_up_is_that_case(tmp_path):
         with open(study.recorded[name]) as f:
             rec = json.load(f)
         assert _options(rec['command']) == _options(commands[name]), name
-        assert not rec['commit'].endswith('-dirty')
-        assert rec['blow_up'] is not None
-        assert rows[name]['failed'] and rows[name]['blow_up'] == \
-            rec['blow_up']
-        assert rec['t_end'] == rec['blow_up']['t']
+        assert not any(c.endswith('-dirty')
+                       for c in rec['commit'].split(' + ')), name
+        if rec.get('blow_up') is not None:
+            assert rows[name]['failed'] and rows[name]['blow_up'] == \
+                rec['blow_up']
+            assert rec['t_end'] == rec['blow_up']['t']
+        else:
+            assert not rows[name]['failed'], name
+            assert rec['t_end'] == pytest.approx(study.tf, abs=1e-9)
+            assert rec['averaging']['t_from'] == study.average_from
+            assert rows[name]['mean_error'] == rec['table4']['mean_abs']
+            assert rows[name]['steps'] == rec['steps']
