@@ -62,7 +62,11 @@ class RunRecord(Tool):
     """Writes, every ``every`` steps, at every output step and at the last
     step, what the output files do not hold: the open boundaries' mass and
     DO budgets, the step count, the particle-steps and the wall time, as
-    ``flow_budget.json`` in the output folder (docs/results.md).
+    ``flow_budget.json`` in the output folder (docs/results.md). Beside
+    the wall time it keeps the processor time of the run's processes
+    (``time.process_time``, summed over threads and ranks): the cost of a
+    run that shared the machine or was paused, which its wall time
+    overstates.
 
     A run restarted from one of its output files (``--restart-file``)
     continues its budgets: ``resume`` is the record of the restart file's
@@ -77,6 +81,12 @@ class RunRecord(Tool):
         self.every = int(every)
         self.particle_steps = 0
         self.start = time.time()
+        self.cpu_start = time.process_time()
+        #: the processor time of earlier segments (rank 0 carries it) and
+        #: the step it is counted from: a segment resumed from a record
+        #: written before the count existed counts from its own start
+        self.cpu_before = 0.0
+        self.cpu_from_step = 0
         self.history = []
         #: fluid mass and DO content at t = 0 (for the stored change)
         self.initial = None
@@ -99,6 +109,12 @@ class RunRecord(Tool):
                                   commit=git_commit(),
                                   command=self.app._command()))
         self.start = time.time() - record['wall_time']
+        if record.get('cpu_time') is None:
+            self.cpu_from_step = record['step']
+        else:
+            self.cpu_from_step = record.get('cpu_from_step', 0)
+            if self.app.rank == 0:
+                self.cpu_before = record['cpu_time']
         # The counters are sums over the ranks: rank 0 carries the totals
         # of the first segment, the other ranks start from zero.
         if self.app.rank == 0:
@@ -156,6 +172,9 @@ class RunRecord(Tool):
         b = self.flow.budget()
         self.history.append(dict(
             t=t, step=step, wall_time=time.time() - self.start,
+            cpu_time=self._total(solver, self.cpu_before +
+                                 time.process_time() - self.cpu_start),
+            cpu_from_step=self.cpu_from_step,
             particle_steps=self._total(solver, self.particle_steps),
             do_source=self._total(solver, self.source.total),
             do_exchange=self._total(solver, self.source.exchange),
@@ -816,6 +835,8 @@ class SpillwayScene(Search2D, Application):
         return dict(steps=int(data[-1]['solver_data'].get('count', 0)),
                     particle_steps=last.get('particle_steps'),
                     wall_time=last.get('wall_time'),
+                    cpu_time=last.get('cpu_time'),
+                    cpu_from_step=last.get('cpu_from_step'),
                     particles_initial=dict(
                         (n, int(pa.get_number_of_particles()))
                         for n, pa in data[0]['arrays'].items()),

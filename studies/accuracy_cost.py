@@ -307,6 +307,9 @@ def row(case):
         particle_steps=res['particle_steps'], steps=res['steps'],
         mean_error=t4.get('mean_abs'), worst_error=t4.get('worst_abs'),
         r_error=res.get('r_double_prime_error'),
+        # only a count from t = 0 prices the whole run
+        cpu_time=res.get('cpu_time') if res.get('cpu_from_step') == 0
+        else None,
         crest_error=res['discharge'].get('crest_error'),
         particles=sum(res['particles_final'].values())
         if isinstance(res.get('particles_final'), dict)
@@ -323,11 +326,13 @@ def write_table(rows, path, problem):
         return ['%.3f' % r['t_end'], _pct(r['mean_error']),
                 _pct(r['worst_error']), _pct(r['r_error']),
                 _pct(r['crest_error']), '%.0f' % r['wall_time'],
+                '-' if r['cpu_time'] is None else '%.0f' % r['cpu_time'],
                 '%.3g' % r['particle_steps'], '%d' % r['steps']]
     _write_markdown_table(
         rows, path, problem, ['t (s)', 'Table 4 mean error', 'worst point',
                               "r'' error", 'crest discharge',
-                              'wall time (s)', 'particle-steps', 'steps'],
+                              'wall time (s)', 'processor time (s)',
+                              'particle-steps', 'steps'],
         cells)
 
 

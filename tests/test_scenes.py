@@ -199,6 +199,9 @@ def test_cheng_short_run_writes_results(cheng_run):
     assert res['parameters']['water_outlet'] == 'overfall'
     assert res['steps'] > 100 and res['particle_steps'] > 1e5
     assert res['wall_time'] > 0
+    # the processor time of the run's one process, counted from t = 0
+    assert 0 < res['cpu_time'] < 2*res['wall_time']
+    assert res['cpu_from_step'] == 0
     assert [p['number'] for p in res['points']] == list(range(1, 8))
     for p in res['points']:
         assert set(p) >= {'x', 'y', 'do', 'wet_fraction'}
@@ -353,6 +356,39 @@ def test_continue_an_interrupted_run(cheng_run, tmp_path):
     assert [s['from_step'] for s in resumed['segments']] == [0, 700]
     for key in ('steps', 'budgets', 'points', 'discharge', 't_end'):
         assert resumed[key] == straight[key], key
+    # the processor time goes on from the first segment's
+    history = json.loads((out/'flow_budget.json').read_text())['history']
+    at_700 = [r for r in history if r['step'] == 700][0]
+    assert resumed['cpu_from_step'] == 0
+    assert resumed['cpu_time'] > at_700['cpu_time'] > 0
+
+
+def test_processor_time_of_a_record_without_it_counts_from_the_resume():
+    """A run resumed from a flow_budget.json written before the processor
+    time was recorded counts it from its own first step, and says so."""
+    from sphreaer_pysph.spillway import RunRecord
+
+    class Flow:
+        def resume(self, record):
+            pass
+
+    class App:
+        rank = 0
+
+        def _command(self):
+            return 'sphreaer run cheng_spillway --continue'
+
+    def resumed(record):
+        rec = RunRecord.__new__(RunRecord)
+        rec.app, rec.flow = App(), Flow()
+        rec.cpu_start, rec.cpu_before, rec.cpu_from_step = 0.0, 0.0, 0
+        rec.source = type('Source', (), {})()
+        rec._resume(dict(record=record, history=[record], segments=[]))
+        return rec
+    old = dict(step=700, wall_time=10.0, particle_steps=5)
+    assert (resumed(old).cpu_from_step, resumed(old).cpu_before) == (700, 0)
+    new = dict(old, cpu_time=8.0, cpu_from_step=0)
+    assert (resumed(new).cpu_from_step, resumed(new).cpu_before) == (0, 8.0)
 
 
 def test_output_files_hold_the_rates_a_restart_needs(cheng_run, tmp_path):

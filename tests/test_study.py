@@ -53,6 +53,14 @@ def test_rows_carry_the_record_numbers(tmp_path):
     assert done['r_error'] == rec['r_double_prime_error']
     assert done['wall_time'] == rec['wall_time']
     assert done['particles'] == sum(rec['particles_final'].values())
+    # processor time: only a count from t = 0 prices the run
+    assert done['cpu_time'] is None and rec.get('cpu_time') is None
+    for from_step, expected in ((0, 123.0), (700, None)):
+        with open(os.path.join(tmp_path, 'dp0.006', 'results.json'),
+                  'w') as f:
+            json.dump(dict(rec, cpu_time=123.0, cpu_from_step=from_step), f)
+        assert accuracy_cost.row(_Case(str(tmp_path/'dp0.006'), 'dp0.006',
+                                       {}))['cpu_time'] == expected
 
 
 def test_tables_are_written(tmp_path):
