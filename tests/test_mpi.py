@@ -424,3 +424,6 @@ def test_cheng_scene_on_two_ranks(tmp_path, walls, extra):
         do = r['budgets']['do']
         assert do['source'] > 0
         assert abs(do['closure']) <= 1e-9*do['source']
+    # the processor time, a collective sum, is there on both
+    assert r1['cpu_from_step'] == r2['cpu_from_step'] == 0
+    assert r1['cpu_time'] > 0 and r2['cpu_time'] > 0
