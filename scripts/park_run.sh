@@ -3,6 +3,7 @@
 # fresh machine, where /work/runs is gone) can continue it with --continue.
 #
 #   scripts/park_run.sh RUN_DIR NAME     # copy the run's resume point in
+#   scripts/park_run.sh RUN_DIR NAME N   # ... with its last N outputs
 #   scripts/park_run.sh --unpark NAME RUN_DIR   # and back, before re-running
 #
 # A resume point is what `--continue` and `sphreaer report` need: the first
@@ -13,7 +14,8 @@
 # environment variable PARK_DIR names another folder for docs/validation/resume,
 # as tests/test_park_run.py does).
 # Output files in between are not kept: the averaging window of a record
-# must lie after the last parked output.
+# must lie after the last parked output, or its outputs must be among the
+# last N kept (about 1.7 MB each at dp = 0.008).
 set -euo pipefail
 ROOT="$(cd "$(dirname "$0")/.." && pwd)"
 PARK_DIR=${PARK_DIR:-$ROOT/docs/validation/resume}
@@ -25,18 +27,18 @@ if [ "${1:-}" = "--unpark" ]; then
     echo "unparked $NAME into $RUN_DIR: $(ls "$RUN_DIR" | tr '\n' ' ')"
     exit 0
 fi
-RUN_DIR=${1%/}; NAME=$2
+RUN_DIR=${1%/}; NAME=$2; KEEP=${3:-1}
 DEST="$PARK_DIR/$NAME"
 files=$(ls "$RUN_DIR"/*.hdf5 | sort -V)  # -V: PySPH pads the iteration count to 5 digits only
 first=$(echo "$files" | head -1)
-last=$(echo "$files" | tail -1)
+mapfile -t last < <(echo "$files" | tail -n "$KEEP")
 # The outputs of an earlier parking go; its command file stays unless the
 # run has one of its own: a run continued from a resume point is started by
 # hand from that file, so its folder has none beside it.
 mkdir -p "$DEST"
 rm -f "$DEST"/*.hdf5 "$DEST/flow_budget.json"
-cp "$first" "$last" "$RUN_DIR/flow_budget.json" "$DEST/"
+cp "$first" "${last[@]}" "$RUN_DIR/flow_budget.json" "$DEST/"
 for f in "$RUN_DIR.cmd" "$RUN_DIR.sh"; do
     if [ -f "$f" ]; then cp "$f" "$DEST/"; fi
 done
-echo "parked $RUN_DIR as $DEST: $(basename "$first") $(basename "$last")"
+echo "parked $RUN_DIR as $DEST: $(ls "$DEST" | tr '\n' ' ')"

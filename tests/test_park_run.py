@@ -73,3 +73,12 @@ def test_parking_again_replaces_the_outputs_and_keeps_the_command(
         'cheng_x.cmd', 'flow_budget.json']
     assert (park / 'cheng_x' / 'cheng_x.cmd').read_text() == \
         '# the command, continued\n'
+
+
+def test_park_can_keep_the_last_outputs(run_dir, tmp_path):
+    # a run parked inside its averaging window keeps the window's outputs
+    park = tmp_path / 'resume'
+    _park(run_dir, 'cheng_x', 2, park_dir=park)
+    assert sorted(os.listdir(park / 'cheng_x')) == [
+        'cheng_spillway_00000.hdf5', 'cheng_spillway_100000.hdf5',
+        'cheng_spillway_313723.hdf5', 'cheng_x.cmd', 'flow_budget.json']
