@@ -89,7 +89,10 @@ def test_tables_are_written(tmp_path):
 def test_plot_shows_the_finished_cases(tmp_path):
     rows = [accuracy_cost.row(c) for c in _cases(tmp_path)]
     accuracy_cost.plot(rows, str(tmp_path/'fig'/'a.png'))
-    assert (tmp_path/'fig'/'a.png').stat().st_size > 1000
+    # the finished case's point and label are drawn: not the empty plot
+    accuracy_cost.plot([], str(tmp_path/'fig'/'empty.png'))
+    assert (tmp_path/'fig'/'a.png').read_bytes() != \
+        (tmp_path/'fig'/'empty.png').read_bytes()
 
 
 def test_cost_study_baseline_is_the_preregistered_3s_run():
