@@ -50,7 +50,10 @@ film stalls; it was never run. The levers, each against that baseline:
   with the particle (stop 29), keeps the air and did not survive that
   restart: the cases ask what it does from the start;
 * the artificial viscosity: alpha = 0.1 against 0.01, the two ends of the
-  paper's range (docs/validation.md). The integrator itself is not a
+  paper's range (docs/validation.md);
+* and no lever, the spread: the baseline with dp = 0.00799, a start
+  perturbed within its discretization (a repeat of the same command
+  would replay the same arithmetic). The integrator itself is not a
   lever: the one-evaluation kick-drift-kick went unstable (docs/theory.md
   14), so only the two-level Verlet remains.
 
@@ -133,6 +136,11 @@ class ChengCost(Problem):
         'delta0.1': dict(density_diffusion=0.1),
         'shift2': dict(air_shifting=2.0),
         'cfl0.3_shift2': dict(cfl=0.3, air_shifting=2.0),
+        # not a lever: the baseline from a start perturbed within its own
+        # discretization (dp 0.1 % smaller: other particles, the same
+        # flow); its distance from the baseline is the run-to-run spread
+        # that every row is read against (docs/accuracy_cost.md, stop 35)
+        'dp0.00799': dict(dp=0.00799),
     }
     #: the case that the cost table divides by
     reference = 'dp0.008'
