@@ -510,11 +510,8 @@ class ReaerationScheme(Scheme):
                         self.water_continuity == 'water-walls'
                         else everything)),
                     pressure_gradient(dest=name, sources=everything),
-                    MonaghanArtificialViscosity(
-                        dest=name, sources=everything,
-                        alpha=self.alpha_of(name),
-                        beta=self.beta),
                 ])
+                pairwise.extend(self._artificial_viscosity(name, everything))
                 same_phase = self.waters if name == water else self.airs
                 if self.density_diffusion:
                     c0, rho0 = ((self.c0_water, self.rho0_water)
@@ -548,6 +545,25 @@ class ReaerationScheme(Scheme):
                 real=False))
         groups.append(Group(equations=pairwise))
         return groups
+
+    def _artificial_viscosity(self, name, sources):
+        """Eqs. (7)-(8) on the fluid ``name`` from ``sources``. With the
+        air's own alpha (``alpha_air``) a water-air pair is damped with the
+        mean of the two alphas from both sides, so that its two forces stay
+        equal and opposite (momentum conserved between the phases); within
+        a phase and against the walls each phase keeps its own."""
+        alpha = self.alpha_of(name)
+        if self.alpha_air is None or self.alpha_air == self.alpha:
+            return [MonaghanArtificialViscosity(
+                dest=name, sources=sources, alpha=alpha, beta=self.beta)]
+        other = self.airs if name in self.waters else self.waters
+        own = [s for s in sources if s not in other]
+        return [
+            MonaghanArtificialViscosity(dest=name, sources=own, alpha=alpha,
+                                        beta=self.beta),
+            MonaghanArtificialViscosity(
+                dest=name, sources=[s for s in sources if s in other],
+                alpha=0.5*(self.alpha + self.alpha_air), beta=self.beta)]
 
     def alpha_of(self, name):
         """The alpha of eq. (7) for the fluid array ``name``."""

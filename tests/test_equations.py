@@ -1088,6 +1088,30 @@ def test_whole_scheme_with_walls_from_the_fluid(state):
     assert 'wall' not in scheme.solver.integrator.steppers
 
 
+@pytest.mark.parametrize('alpha_air', [None, 0.5])
+def test_momentum_conserved_between_the_phases(state, alpha_air):
+    """Without walls and without the cohesion (which pulls the air on the
+    air only, and is exactly antisymmetric only between equal densities),
+    the internal forces of the water and the air sum to zero: sum m a = M g
+    to round-off, with one alpha for both phases and with the air's own
+    (`--alpha-air`: a water-air pair is then damped with the mean of the
+    two alphas from both sides; with each side's own the sum is off by the
+    difference)."""
+    scheme = ReaerationScheme(water='water', air='air', solids=[], dim=2,
+                              dp=DP, alpha_c=0.0, alpha_air=alpha_air)
+    arrays = _scheme_arrays(state, scheme)
+    evaluate(arrays, scheme.get_equations())
+    force = np.zeros(2)
+    scale = 0.0
+    for name in FLUIDS:
+        pa = arrays[name]
+        m, au, av = get(pa, 'm'), get(pa, 'au'), get(pa, 'av') - scheme.gy
+        force += [np.sum(m*au), np.sum(m*av)]
+        scale += np.sum(m*np.hypot(au, av))
+    assert scale > 0.0
+    assert np.all(np.abs(force) <= 1e-12*scale), force/scale
+
+
 def test_frozen_scheme_does_not_accumulate_aC(state):
     """With hydrodynamics off (DO on a frozen flow) the scheme's aC must be
     the rate of the current state, also at the second evaluation: nothing

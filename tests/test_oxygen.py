@@ -95,6 +95,78 @@ def test_do_bounded_with_source(tmp_path):
     assert gained > 0.0
 
 
+def banerjee_K(speed, h, c, theta, sigma, alpha, nu_w):
+    """eq. (20) in NumPy, Re = |u| 2h/(nu_w + alpha h c/8) (docs/theory.md
+    reading 12), for the tests below."""
+    Re = speed*2.0*h/(nu_w + alpha*h*c/8.0)
+    bracket = 0.3*(2.83*Re**0.75 - 2.14*Re**(2.0/3.0))
+    return theta*speed*bracket**0.25/np.sqrt(Re)/np.sqrt(sigma)
+
+
+def test_flat_interface_flux_is_2_1_K(tmp_path):
+    """What K means in this model: through a flat, frozen interface the
+    water takes up DO at 2.1 K (Cs - C) per unit area, not K (Cs - C).
+
+    Counted by hand on the square lattice (hdx = 1.225, the support 2h =
+    2.45 dp holds the 21 nodes of a 5 x 5 block less its corners): the water
+    row next to the air sees 8 air particles of 21, the next row 3 of 21,
+    the third none. A_t = 4 N_a/(N_all dp) (reading 11) and a particle's
+    volume dp^2 per dp of interface make the interface's transfer velocity
+    sum(V K A_t)/length = (4 (8 + 3)/21) K = 2.095 K. theta, fitted on r''
+    (docs/validation.md), absorbs this factor with the others of the
+    reading; docs/theory.md reading 11 states it. Read from the source
+    S_C = K A_t (Cs - C) of the last evaluation, over the water columns
+    away from the ends of the strip; K from eq. (20) in NumPy with the
+    water's sound speed c0 (no EOS on a frozen flow)."""
+    from do_apps import FrozenInterface
+    app = FrozenInterface(fname='frozen')
+    files = run_app(app, tmp_path, '--max-steps', '1', '--pfreq', '1')
+    w = load(files[-1])['arrays']['water']
+    sch = app.scheme
+    assert sch.hdx == 1.225  # the count above
+    dp = app.dp
+    mid = (w.x > 0.05) & (w.x < 0.15)
+    length = mid.sum()/round(0.1/dp)*dp  # columns x dp
+    assert np.all(w.C[mid] < sch.Cs)
+    velocity = np.sum((w.m/w.rho*w.S_C/(sch.Cs - w.C))[mid])/length
+    K = banerjee_K(1.0, w.h[0], sch.c0_water, sch.theta, sch.schmidt_K,
+                   sch.alpha, sch.nu_water)
+    assert K > 0.0
+    assert velocity/K == pytest.approx(4.0*11.0/21.0, rel=1e-9)
+
+
+def test_do_bounded_near_saturation_with_a_stiff_source(tmp_path):
+    """Water 0.01 mg/L under saturation with a source 100 times the
+    paper's (theta = 20): the source's step limit dt <= C_CFL/(K A_t)
+    (docs/theory.md reading 13) keeps forward Euler from stepping past Cs,
+    so C rises monotonically towards Cs and never above it. Without that
+    limit this frozen flow (no diffusion, no motion) keeps its first step,
+    2 ms, and K A_t dt reaches about 3: C overshoots Cs (a mutant without
+    it fails here; at theta = 5 it would not)."""
+    from do_apps import FrozenInterface
+
+    class NearSaturation(FrozenInterface):
+        def create_particles(self):
+            arrays = super().create_particles()
+            arrays[0].C[:] = self.scheme.Cs - 0.01
+            return arrays
+
+    app = NearSaturation(fname='near')
+    files = run_app(app, tmp_path, '--theta', '20', '--max-steps', '40',
+                    '--pfreq', '1')
+    Cs = app.scheme.Cs
+    previous = None
+    for f in files:
+        w = load(f)['arrays']['water']
+        C = w.C.copy()  # a view of w.C dies with w
+        assert np.all(np.isfinite(C)) and np.all(C <= Cs)
+        if previous is not None:
+            assert np.all(C >= previous)
+        previous = C
+    # it did approach Cs where the air is near
+    assert previous.max() > Cs - 0.005
+
+
 def test_source_only_near_air(tmp_path):
     """On a frozen interface without diffusion, C changes exactly in the
     water particles that have an air particle within the kernel support

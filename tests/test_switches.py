@@ -180,13 +180,28 @@ def test_background_pressure_scales_with_the_air():
 
 @pytest.mark.parametrize('alpha_air, expected', [(None, 0.1), (0.05, 0.05)])
 def test_alpha_per_phase(alpha_air, expected):
-    """alpha_air sets the artificial viscosity of the air's equation only;
-    unset, both phases use alpha."""
+    """alpha_air sets the artificial viscosity of the air among the air
+    and against the walls; a water-air pair uses the mean of the two from
+    both sides (momentum, tests/test_equations.py); unset, one alpha."""
     scheme = make_scheme(alpha=0.1, alpha_air=alpha_air)
-    av = dict((eq.dest, eq.alpha) for group in scheme.get_equations()
-              for eq in group.equations
-              if type(eq).__name__ == 'MonaghanArtificialViscosity')
-    assert av == {'water': 0.1, 'air': expected}
+    av = {}
+    for group in scheme.get_equations():
+        for eq in group.equations:
+            if type(eq).__name__ == 'MonaghanArtificialViscosity':
+                for src in eq.sources:
+                    assert (eq.dest, src) not in av
+                    av[(eq.dest, src)] = eq.alpha
+    waters, airs = scheme.waters, scheme.airs
+    everything = waters + airs + scheme.solids
+    assert set(av) == set((d, s) for d in ('water', 'air')
+                          for s in everything)
+    pair = 0.5*(0.1 + expected)
+    for (dest, src), alpha in av.items():
+        if (dest in waters) != (src in waters) and src not in scheme.solids:
+            assert alpha == pytest.approx(pair), (dest, src)
+        else:
+            assert alpha == (0.1 if dest == 'water' else expected), \
+                (dest, src)
 
 
 def test_negative_alpha_air_is_refused():
