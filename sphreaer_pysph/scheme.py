@@ -261,6 +261,17 @@ class ReaerationScheme(Scheme):
         )
         self.schmidt_K = self.sigma_t if self.sigma_K is None \
             else self.sigma_K
+        # Needs the time step: checked here, after the constants. The
+        # Verlet step's leapfrog of the relaxation's decay term is unstable
+        # above dt/tau of about 0.1-0.15 even with its Euler step every 40
+        # steps (a NumPy model of the recurrence: it decays at 0.1, grows
+        # at 0.15); a margin of 2.
+        if self.wall_relaxation is not None and self.hydrodynamics and \
+                self.wall_relaxation < 20.0*self.get_timestep():
+            raise InputError(
+                'wall_relaxation = %g s is under 20 time steps (dt = %.3g s '
+                'at rest): the relaxation would be unstable'
+                % (self.wall_relaxation, self.get_timestep()))
         self.cohesion = (
             0.5*self.background_pressure/self.rho0_air**2
             if self.alpha_c is None else self.alpha_c

@@ -592,6 +592,7 @@ def test_wall_relaxation_options():
         type(eq).__name__ for g in plain.get_equations()
         for eq in g.equations]
     for bad in (dict(wall_relaxation=0.0), dict(wall_relaxation=-1.0),
+                dict(wall_relaxation=1e-5),  # a few steps: unstable
                 dict(wall_relaxation=0.01, wall_pressure='fluid')):
         with pytest.raises(InputError, match='wall_relaxation'):
             ReaerationScheme('water', 'air', ['wall'], dim=2, dp=DP, **bad)
