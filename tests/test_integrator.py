@@ -1,0 +1,118 @@
+"""The Verlet step (sphreaer_pysph.integrator.FluidStep) against an
+independent NumPy transcription of DualSPHysics' two-level Verlet (Crespo
+et al. 2015, the paper's ref. [32]): Euler on the first step and every 40th,
+Verlet in between, one evaluation per step, on particles whose rates are a
+known function of their state (no neighbours), so that the odd/even
+coupling, the Euler resync and the XSPH term of the position all show."""
+import numpy as np
+import pytest
+from pysph.base.kernels import WendlandQuintic
+from pysph.base.utils import get_particle_array
+from pysph.solver.application import Application
+from pysph.solver.solver import Solver
+from pysph.sph.equation import Equation, Group
+
+from sphreaer_pysph.integrator import FluidStep, VerletIntegrator
+
+OMEGA2 = 4.0e4    # au = -OMEGA2 x: a period of 31 ms
+KAPPA = 300.0     # arho = -KAPPA (rho - 1000)
+DRIFT = 0.05      # ax = DRIFT u: an XSPH-like velocity correction
+DT = 2.0e-4
+STEPS = 100       # Euler at steps 0, 40 and 80
+
+
+def rates(x, u, rho):
+    return -OMEGA2*x, -KAPPA*(rho - 1000.0), DRIFT*u
+
+
+class KnownRates(Equation):
+    """The rates of ``rates`` (above), with no neighbours."""
+
+    def __init__(self, dest, sources, omega2, kappa, drift):
+        self.omega2 = omega2
+        self.kappa = kappa
+        self.drift = drift
+        super(KnownRates, self).__init__(dest, sources)
+
+    def initialize(self, d_idx, d_x, d_u, d_rho, d_au, d_av, d_aw, d_arho,
+                   d_ax, d_ay, d_az):
+        d_au[d_idx] = -self.omega2*d_x[d_idx]
+        d_av[d_idx] = 0.0
+        d_aw[d_idx] = 0.0
+        d_arho[d_idx] = -self.kappa*(d_rho[d_idx] - 1000.0)
+        d_ax[d_idx] = self.drift*d_u[d_idx]
+        d_ay[d_idx] = 0.0
+        d_az[d_idx] = 0.0
+
+
+X0 = np.array([0.01, -0.02, 0.0])
+U0 = np.array([0.0, 1.0, -0.5])
+RHO0 = np.array([1010.0, 995.0, 1000.0])
+
+
+class Oscillators(Application):
+    def create_particles(self):
+        fluid = get_particle_array(name='fluid', x=X0.copy(),
+                                   y=np.zeros(3), u=U0.copy(),
+                                   rho=RHO0.copy(), m=1.0, h=0.01)
+        for prop in ('u0', 'v0', 'w0', 'rho0', 'arho', 'ax', 'ay', 'az',
+                     'verlet_step'):
+            fluid.add_property(prop)
+        # what the scheme's setup gives a particle at rest before a step
+        fluid.u0[:] = fluid.u
+        fluid.rho0[:] = fluid.rho
+        fluid.add_output_arrays(['u0', 'rho0', 'verlet_step'])
+        return [fluid]
+
+    def create_equations(self):
+        return [Group(equations=[KnownRates(
+            dest='fluid', sources=None, omega2=OMEGA2, kappa=KAPPA,
+            drift=DRIFT)])]
+
+    def create_solver(self):
+        return Solver(dim=2, kernel=WendlandQuintic(dim=2),
+                      integrator=VerletIntegrator(fluid=FluidStep()),
+                      dt=DT, tf=1.0, adaptive_timestep=False)
+
+
+def two_level_verlet(steps, euler=lambda n: n % 40 == 0):
+    """x, u, rho after ``steps`` steps of the two-level Verlet, with the
+    Euler step where ``euler(n)``: at n = 0, 40, 80, ... as DualSPHysics."""
+    x, u, rho = X0.copy(), U0.copy(), RHO0.copy()
+    u_old, rho_old = u.copy(), rho.copy()
+    a, arho, ax = rates(x, u, rho)
+    for n in range(steps):
+        x = x + DT*(u + ax) + 0.5*DT*DT*a
+        if euler(n):
+            u_new, rho_new = u + DT*a, rho + DT*arho
+        else:
+            u_new, rho_new = u_old + 2*DT*a, rho_old + 2*DT*arho
+        u_old, rho_old, u, rho = u, rho, u_new, rho_new
+        a, arho, ax = rates(x, u, rho)
+    return x, u, rho
+
+
+def test_verlet_step_is_dualsphysics_two_level_verlet(tmp_path):
+    from pysph.solver.utils import get_files, load
+    app = Oscillators(fname='osc')
+    app.run(['-d', str(tmp_path), '-q', '--max-steps', str(STEPS),
+             '--pfreq', str(STEPS)])
+    data = load(get_files(str(tmp_path))[-1])
+    assert data['solver_data']['count'] == STEPS
+    fluid = data['arrays']['fluid']
+    x, u, rho = two_level_verlet(STEPS)
+    np.testing.assert_allclose(fluid.x, x, rtol=1e-12, atol=1e-15)
+    np.testing.assert_allclose(fluid.u, u, rtol=1e-12, atol=1e-13)
+    np.testing.assert_allclose(fluid.rho, rho, rtol=1e-12)
+    # 100 = 2 x 40 + 20: the count restarted twice
+    assert np.all(fluid.verlet_step == STEPS % 40)
+    # the resync matters: Verlet from the start (no Euler step) or Euler
+    # throughout would end elsewhere
+    for wrong in (lambda n: False, lambda n: True):
+        _, uw, _ = two_level_verlet(STEPS, wrong)
+        assert np.max(np.abs(uw - u)) > 1e-6
+    # and it integrates the oscillator: x'' = (1 + DRIFT) u' exactly
+    w = np.sqrt(OMEGA2*(1.0 + DRIFT))
+    t = STEPS*DT
+    exact = X0*np.cos(w*t) + (1.0 + DRIFT)*U0/w*np.sin(w*t)
+    assert np.max(np.abs(fluid.x - exact)) < 0.05*np.max(np.abs(exact))
