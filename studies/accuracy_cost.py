@@ -286,6 +286,11 @@ def _write_markdown_table(rows, path, problem, columns, cells):
                 b['t'], b['step'], b['cause'])] + ['']*(len(columns) - 1)
         elif r['failed'] and not r.get('started', True):
             body = ['not started'] + ['']*(len(columns) - 1)
+        elif r['failed'] and r.get('reached') is not None:
+            t, step = r['reached']
+            body = ['no results.json yet: t = %.3f s reached (step %d; '
+                    'running, or parked in docs/validation/resume/)' % (
+                        t, step)] + ['']*(len(columns) - 1)
         elif r['failed']:
             body = ['no results.json (still running or stopped: see its '
                     'log)'] + ['']*(len(columns) - 1)
@@ -306,9 +311,11 @@ def row(case):
     path = case.input_path('results.json')
     out = dict(name=case.name, params=case.params, blow_up=None)
     if not os.path.exists(path):
+        folder = os.path.dirname(path)
         out['failed'] = True
-        out['started'] = os.path.isdir(os.path.dirname(path))
-        out['blow_up'] = read_blow_up(os.path.dirname(path))
+        out['started'] = os.path.isdir(folder)
+        out['blow_up'] = read_blow_up(folder)
+        out['reached'] = _reached(folder)
         return out
     with open(path) as f:
         res = json.load(f)
@@ -329,6 +336,17 @@ def row(case):
         if isinstance(res.get('particles_final'), dict)
         else res.get('particles_final'))
     return out
+
+
+def _reached(folder):
+    """(t, step) of the last budget record of an unfinished case's
+    flow_budget.json (written at every output), or None."""
+    try:
+        with open(os.path.join(folder, 'flow_budget.json')) as f:
+            last = json.load(f)['history'][-1]
+    except (OSError, ValueError, KeyError, IndexError):
+        return None
+    return last['t'], last['step']
 
 
 def _pct(x):

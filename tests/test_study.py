@@ -78,6 +78,15 @@ def test_tables_are_written(tmp_path):
     unstarted = accuracy_cost.row(_Case(str(tmp_path/'nowhere'), 'x', {}))
     accuracy_cost.write_table([unstarted], str(tmp_path/'c.md'), problem)
     assert '| x |  | not started |' in (tmp_path/'c.md').read_text()
+    # a case under way says how far it got (its last budget record)
+    running = tmp_path/'running'
+    running.mkdir()
+    (running/'flow_budget.json').write_text(json.dumps(dict(history=[
+        dict(t=0.0, step=0), dict(t=0.52, step=130000)])))
+    under_way = accuracy_cost.row(_Case(str(running), 'y', {}))
+    accuracy_cost.write_table([under_way], str(tmp_path/'d.md'), problem)
+    assert 't = 0.520 s reached (step 130000' in \
+        (tmp_path/'d.md').read_text()
     for table in (a, b):
         assert "blew up at t = 0.0085 s (step 2750): non-finite au in " \
             "array 'water'" in table[6]
