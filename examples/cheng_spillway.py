@@ -82,7 +82,22 @@ class ChengScene(SpillwayScene):
 
     def case_results(self, arrays, times, window):
         g = self.geometry
-        points = g.monitoring_points()
+        out = self._do_at_points(g.monitoring_points(), arrays, window)
+        # The second reading (stop 35): the rule of cheng_points.json (the
+        # points at fractions of dc) at this run's q, where the file's
+        # offsets are those of the printed q; at the hc reading they sit
+        # 4.6 times higher in the flow. Reported beside the file's
+        # positions, which stay the record's (docs/geometry.md).
+        scale = g.dc_offset_scale()
+        out['points_dc_scaled'] = dict(
+            offset_scale=scale,
+            **self._do_at_points(g.monitoring_points(offset_scale=scale),
+                                 arrays, window))
+        return out
+
+    def _do_at_points(self, points, arrays, window):
+        """Time-averaged DO at ``points`` over the outputs ``window``, with
+        r'', E, E20 and the Table 4 errors from it."""
         px = np.array([p.x for p in points])
         py = np.array([p.y for p in points])
         C, inside = [], []
@@ -158,6 +173,15 @@ def summary(results):
     if results.get('table4'):
         lines.append('mean |error| against the experiment: %.1f %% '
                      '(paper: 8.8 %%)' % (100*results['table4']['mean_abs']))
+    scaled = results.get('points_dc_scaled') or {}
+    if scaled.get('table4'):
+        lines.append("at the points' depths scaled with dc (x %.2f): DO %s, "
+                     "r'' = %.2f, mean |error| %.1f %%" % (
+                         scaled['offset_scale'], ' '.join(
+                             '-' if p['do'] is None else '%.2f' % p['do']
+                             for p in scaled['points'][1:]),
+                         scaled['r_double_prime'],
+                         100*scaled['table4']['mean_abs']))
     return '\n'.join(lines)
 
 

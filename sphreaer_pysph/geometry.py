@@ -806,25 +806,36 @@ class ChengSpillway(SpillwayGeometry):
         """The crest (x = 0, top of the WES curve)."""
         return (0.0, self.crest_elevation)
 
-    def monitoring_points(self, path=None):
+    def monitoring_points(self, path=None, offset_scale=1.0):
         """The seven DO monitoring points placed on this geometry by the
         rules stored in ``cheng_points.json`` (see
         :func:`load_cheng_points`): anchor "crest" = (0, crest + offset);
         anchor "step_edge" = the edge of ``step`` + offset along the
-        pseudo-bottom normal."""
+        pseudo-bottom normal. ``offset_scale`` multiplies every offset
+        (:meth:`dc_offset_scale`: the rule's depths at another q)."""
         out = []
         for p in load_cheng_points(path):
+            offset = offset_scale*p.normal_offset
             if p.anchor == 'crest':
-                x, y = 0.0, self.crest_elevation + p.normal_offset
+                x, y = 0.0, self.crest_elevation + offset
             elif p.anchor == 'step_edge':
                 ex, ey = self.step_edges()[p.step - 1]
                 nx, ny = self.chute_normal
-                x, y = ex + p.normal_offset*nx, ey + p.normal_offset*ny
+                x, y = ex + offset*nx, ey + offset*ny
             else:
                 raise ValueError('unknown anchor %r' % p.anchor)
             out.append(MonitoringPoint(p.number, x, y, p.anchor, p.step,
-                                       p.normal_offset, p.reason))
+                                       offset, p.reason))
         return out
+
+    def dc_offset_scale(self, path=None):
+        """dc(q)/dc(q_rule): the factor that puts the points at the depths
+        their rule names (fractions of the critical depth dc = (q^2/g)^1/3)
+        for this geometry's q, where ``cheng_points.json`` sets them for
+        its ``rule_q`` (Table 2's printed q)."""
+        with open(path or CHENG_POINTS_FILE) as f:
+            rule_q = float(json.load(f)['rule_q'])
+        return (self.q/rule_q)**(2.0/3.0)
 
 
 def load_cheng_points(path=None):

@@ -354,6 +354,16 @@ class SpillwayScene(Search2D, Application):
 
     def consume_user_options(self):
         o = self.options
+        if getattr(o, 'with_opencl', False) or getattr(o, 'with_cuda', False):
+            # The equations run there (tests/test_backends.py), but the
+            # inflow, the outlets and the budgets move and count particles
+            # in the host arrays (sphreaer_pysph/inflow.py), which a GPU run
+            # does not refresh between outputs: it would run without
+            # inflow and with wrong budgets, silently.
+            raise InputError(
+                'the spillway scenes run on the CPU only (serial, --openmp, '
+                'mpirun): their inflow, outlets and budgets are not ported '
+                'to --opencl/--cuda (docs/scenes.md)')
         if not (o.q is not None and o.q > 0):
             raise InputError('--q must be > 0 (m^2/s), got %r' % o.q)
         if not (o.dp is not None and o.dp > 0):

@@ -381,6 +381,27 @@ def test_cheng_points_match_the_geometry(cheng):
     assert not np.any(g.inside_solid([q.x for q in p], [q.y for q in p]))
 
 
+def test_cheng_points_at_the_rules_depths_for_another_q(cheng):
+    """The file's offsets are fractions of dc at its rule_q (Table 2's
+    printed q); dc_offset_scale re-places them at the same fractions of dc
+    for the geometry's q: 1 at the printed q, (10)^(2/3) = 4.64 at the hc
+    reading's 0.168 m^2/s, which puts points 2-7 0.025 m from the
+    pseudo-bottom (0.175 dc there) and point 1 at dc/2 over the crest."""
+    assert cheng.q == 0.0168 and cheng.dc_offset_scale() == 1.0
+    hc = ChengSpillway(dp=0.008, q=0.168)
+    scale = hc.dc_offset_scale()
+    assert scale == pytest.approx(hc.dc/cheng.dc, rel=1e-12)
+    assert scale == pytest.approx(10**(2/3))
+    base, moved = hc.monitoring_points(), hc.monitoring_points(
+        offset_scale=scale)
+    for a, b in zip(base, moved):
+        assert b.normal_offset == pytest.approx(scale*a.normal_offset)
+    assert moved[1].normal_offset == pytest.approx(0.175*hc.dc, rel=0.01)
+    assert moved[0].normal_offset == pytest.approx(0.5*hc.dc, rel=0.03)
+    assert not np.any(hc.inside_solid([q.x for q in moved],
+                                      [q.y for q in moved]))
+
+
 def test_chanson_velocity_probe_lines(chanson):
     for k in range(3, 9):
         x, y = chanson.normal_line(k, np.linspace(0.0, 0.1, 11))

@@ -50,6 +50,9 @@ def sphreaer(*args, timeout=900):
     # PySPH's space-filling-curve searches segfault on these scenes
     ('cheng_spillway', ['--nnps', 'sfc'], '--nnps'),
     ('chanson_chute', ['--nnps', 'strat_sfc'], '--nnps'),
+    # the open boundaries work on the host arrays only
+    ('cheng_spillway', ['--opencl'], 'CPU only'),
+    ('chanson_chute', ['--cuda'], 'CPU only'),
 ])
 def test_bad_input_one_line_before_compiling(tmp_path, name, args, word):
     out = tmp_path/'out'
@@ -205,6 +208,13 @@ def test_cheng_short_run_writes_results(cheng_run):
     assert [p['number'] for p in res['points']] == list(range(1, 8))
     for p in res['points']:
         assert set(p) >= {'x', 'y', 'do', 'wet_fraction'}
+    # the second reading of the points: the rule's depths at this q
+    scaled = res['points_dc_scaled']
+    assert scaled['offset_scale'] == pytest.approx(10**(2/3))
+    assert [p['number'] for p in scaled['points']] == list(range(1, 8))
+    for a, b in zip(res['points'][1:], scaled['points'][1:]):
+        assert b['y'] - a['y'] == pytest.approx(
+            0.6*0.0054*(10**(2/3) - 1), abs=1e-9)
     _check_budgets(res)
     # DO: in + source + exchange - out = stored change, to round-off
     # (measured 3.6e-14 mg/m; the exchange with the buffers, which the
