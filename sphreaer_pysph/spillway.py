@@ -914,8 +914,11 @@ class SpillwayScene(Search2D, Application):
         if out['crest'] is not None:
             out['crest_error'] = out['crest']/self.q - 1.0
         h = self._budget_history()
-        t0 = times[window[0]]
-        tw = [(r['t'], r['mass_out']['water']) for r in h if r['t'] >= t0]
+        # the window's budget records only: an interrupted run's go on
+        # past its last output (every 200 steps)
+        t0, t1 = times[window[0]], times[window[-1]]
+        tw = [(r['t'], r['mass_out']['water']) for r in h
+              if t0 <= r['t'] <= t1*(1 + 1e-12)]
         if len(tw) >= 3:
             t, m = np.array(tw).T
             out['outflow'] = float(np.polyfit(t, m, 1)[0] /

@@ -1,6 +1,7 @@
 """The spillway scenes end to end: bad input refused before compiling, a
 short run of each scene writes results.json and plots, ``sphreaer report``
 rebuilds them, the open boundaries keep the budgets."""
+import copy
 import json
 import os
 import shutil
@@ -305,6 +306,28 @@ def test_report_rebuilds_results(cheng_run):
     for key in ('points', 'budgets', 'discharge', 'steps'):
         assert after[key] == before[key]
     assert 'blow_up' not in after
+
+
+def test_report_outflow_uses_the_window_only(cheng_run, tmp_path):
+    """An interrupted run's budget records go on past its last output
+    (every 200 steps): the outflow's slope is fitted over the averaging
+    window's records only, so a record after the window changes nothing
+    (here one with a thousand kg/m more water out)."""
+    before = json.loads((cheng_run/'results.json').read_text())
+    out = tmp_path/'interrupted'
+    shutil.copytree(str(cheng_run), str(out))
+    budget = json.loads((out/'flow_budget.json').read_text())
+    late = copy.deepcopy(budget['history'][-1])
+    late['t'] += 0.0005
+    late['step'] += 100
+    late['mass_out']['water'] += 1000.0
+    budget['history'].append(late)
+    (out/'flow_budget.json').write_text(json.dumps(budget))
+    proc = sphreaer('report', out, timeout=300)
+    assert proc.returncode == 0, proc.stderr
+    after = json.loads((out/'results.json').read_text())
+    assert before['discharge'].get('outflow') is not None
+    assert after['discharge'] == before['discharge']
 
 
 def test_report_of_a_blown_up_run_says_so(cheng_run, tmp_path):
