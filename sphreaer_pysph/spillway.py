@@ -203,6 +203,20 @@ def last_restart_file(directory, fname):
     return None
 
 
+def later_outputs(directory, fname, step):
+    """The output files ``fname_*`` of ``directory`` whose iteration count
+    (in the name, as PySPH writes it) is above ``step``."""
+    from pysph.solver.utils import get_files
+    if not os.path.isdir(directory):
+        return []
+    out = []
+    for path in get_files(directory, fname=fname + '_'):
+        tail = os.path.splitext(os.path.basename(path))[0].rsplit('_', 1)[-1]
+        if tail.isdigit() and int(tail) > step:
+            out.append(path)
+    return out
+
+
 def restart_record(restart_file):
     """The saved budgets of a run at the step of one of its output files:
     ``flow_budget.json`` beside the file, with ``record`` its entry at the
@@ -529,7 +543,23 @@ class SpillwayScene(Search2D, Application):
                         self._hydrostatic_density(np.asarray(y)),
                         self.scheme.rho0_water)
 
+    def _check_restart_folder(self):
+        """Refuse a restart among outputs of the same run after its step
+        (not in read_info, which parses the options again after a run)."""
+        if self.resume is None:
+            return
+        step = self.resume['record']['step']
+        later = later_outputs(self.output_dir, self.fname, step)
+        if later:
+            raise InputError(
+                '--restart-file %s: %s already holds %d output(s) after its '
+                'step %d (%s ...), which would mix with the new ones in the '
+                'averages; restart into another folder (-d) or move them '
+                'away' % (self.options.restart_file, self.output_dir,
+                          len(later), step, os.path.basename(later[0])))
+
     def _create_particles(self, particle_factory, *args, **kw):
+        self._check_restart_folder()
         super(SpillwayScene, self)._create_particles(particle_factory, *args,
                                                      **kw)
         if self.options.restart_file is not None:

@@ -465,6 +465,22 @@ def test_continue_finds_a_copied_output(cheng_run, tmp_path):
     assert last_restart_file(str(elsewhere), 'chanson_chute') is None
 
 
+def test_restart_among_later_outputs_is_refused(cheng_run, tmp_path):
+    """A restart from an earlier output into its own folder would leave
+    the old later outputs among the new ones (they would enter the
+    averages): one line, exit status 2, before compiling."""
+    folder = tmp_path/'again'
+    shutil.copytree(str(cheng_run), str(folder))
+    at = [f for f in get_files(str(folder)) if
+          abs(load(f)['solver_data']['t'] - 0.004) < 1e-9][0]
+    proc = sphreaer('run', 'cheng_spillway', '--dp', '0.008', '--tf',
+                    '0.006', '--output-interval', '0.001', '-q', '-d',
+                    folder, '--restart-file', at, timeout=120)
+    assert proc.returncode == 2, proc.stderr
+    lines = [l for l in proc.stderr.strip().splitlines() if l]
+    assert len(lines) == 1 and 'after its step' in lines[0], proc.stderr
+
+
 def test_restart_without_budget_record_is_refused(cheng_run, tmp_path):
     """A restart file without its run's flow_budget.json beside it could not
     continue the budgets: one line, exit status 2, before compiling."""
