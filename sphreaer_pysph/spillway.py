@@ -204,16 +204,23 @@ def last_restart_file(directory, fname):
 
 
 def later_outputs(directory, fname, step):
-    """The output files ``fname_*`` of ``directory`` whose iteration count
-    (in the name, as PySPH writes it) is above ``step``."""
-    from pysph.solver.utils import get_files
+    """The readable output files ``fname_*`` of ``directory`` whose
+    iteration count (in the name, as PySPH writes it) is above ``step``
+    (a file cut short when a run was killed, which ``--continue`` skips
+    too, is not one)."""
+    from pysph.solver.utils import get_files, load
     if not os.path.isdir(directory):
         return []
     out = []
     for path in get_files(directory, fname=fname + '_'):
         tail = os.path.splitext(os.path.basename(path))[0].rsplit('_', 1)[-1]
-        if tail.isdigit() and int(tail) > step:
-            out.append(path)
+        if not (tail.isdigit() and int(tail) > step):
+            continue
+        try:
+            load(path)
+        except (OSError, KeyError, ValueError):
+            continue
+        out.append(path)
     return out
 
 

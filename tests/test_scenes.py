@@ -465,6 +465,23 @@ def test_continue_finds_a_copied_output(cheng_run, tmp_path):
     assert last_restart_file(str(elsewhere), 'chanson_chute') is None
 
 
+def test_later_outputs_skip_a_file_cut_short(cheng_run, tmp_path):
+    """The outputs after a step, as the restart check counts them: a file
+    cut short by a kill (which --continue skips) is not one of them."""
+    from sphreaer_pysph.spillway import later_outputs
+    files = get_files(str(cheng_run))
+    folder = tmp_path/'killed'
+    folder.mkdir()
+    for f in files[1:3]:
+        shutil.copy(f, str(folder))
+    (folder/'cheng_spillway_99999.hdf5').write_bytes(b'\x89HDF cut short')
+    step = int(load(files[1])['solver_data']['count'])
+    assert later_outputs(str(folder), 'cheng_spillway', step) == [
+        str(folder/os.path.basename(files[2]))]
+    assert later_outputs(str(folder), 'cheng_spillway', 10**6) == []
+    assert later_outputs(str(tmp_path/'none'), 'cheng_spillway', 0) == []
+
+
 def test_restart_among_later_outputs_is_refused(cheng_run, tmp_path):
     """A restart from an earlier output into its own folder would leave
     the old later outputs among the new ones (they would enter the
