@@ -12,6 +12,7 @@ from pysph.solver.application import Application
 from pysph.solver.solver import Solver
 from pysph.sph.equation import Equation, Group
 
+from do_apps import DamBreakDO
 from sphreaer_pysph.integrator import FluidStep, VerletIntegrator
 
 OMEGA2 = 4.0e4    # au = -OMEGA2 x: a period of 31 ms
@@ -116,3 +117,41 @@ def test_verlet_step_is_dualsphysics_two_level_verlet(tmp_path):
     t = STEPS*DT
     exact = X0*np.cos(w*t) + (1.0 + DRIFT)*U0/w*np.sin(w*t)
     assert np.max(np.abs(fluid.x - exact)) < 0.05*np.max(np.abs(exact))
+
+
+def test_adaptive_time_step_is_eq_21_to_23(tmp_path):
+    """The step the solver takes is eqs. (21)-(23) with C_CFL = 0.2 applied
+    to the criteria the equations store (tests/test_equations.py checks
+    those against NumPy): dt = 0.2 min(h_min/max(c_i + max_j |mu_ij|),
+    sqrt(h_min/max|f_i|), h_min/max(dt_visc)), from the state after the
+    last evaluation, over every fluid array, on the DO dam break (two
+    phases, walls, DO: all three criteria present) for 30 steps."""
+    class Watched(DamBreakDO):
+        seen = []
+
+        def pre_step(self, solver):
+            arrays = solver.particles
+            h = min(pa.h.min() for pa in arrays
+                    if pa.get_number_of_particles() > 0)
+            big = dict((k, max(float(getattr(pa, k).max()) for pa in arrays
+                               if k in pa.properties and
+                               pa.get_number_of_particles() > 0))
+                       for k in ('dt_cfl', 'dt_force', 'dt_visc'))
+            self.seen.append((solver.count, solver.dt, h, big))
+
+    app = Watched(fname='db')
+    app.run(['-d', str(tmp_path), '-q', '--dp', '0.01', '--oxygen',
+             '--max-steps', '30', '--pfreq', '1000'])
+    assert app.scheme.cfl == 0.2
+    kinds = set()
+    # the first step takes the scheme's starting dt (eq. 22 at rest)
+    for count, dt, h, big in Watched.seen[1:]:
+        candidates = dict(cfl=h/big['dt_cfl'],
+                          force=np.sqrt(h/np.sqrt(big['dt_force'])),
+                          visc=h/big['dt_visc'])
+        kinds.add(min(candidates, key=candidates.get))
+        assert dt == pytest.approx(0.2*min(candidates.values()),
+                                   rel=1e-12), count
+    assert len(Watched.seen) == 30
+    # the two-phase flow: the air's sound speed sets the step
+    assert kinds == {'cfl'}, kinds
