@@ -558,12 +558,18 @@ class SpillwayScene(Search2D, Application):
         step = self.resume['record']['step']
         later = later_outputs(self.output_dir, self.fname, step)
         if later:
+            blown = read_blow_up(self.output_dir)
+            why = ('' if blown is None else
+                   ' (the last is the blow-up dump of step %d: the run '
+                   'would blow up there again unless its options changed)'
+                   % blown['step'])
             raise InputError(
                 '--restart-file %s: %s already holds %d output(s) after its '
-                'step %d (%s ...), which would mix with the new ones in the '
-                'averages; restart into another folder (-d) or move them '
-                'away' % (self.options.restart_file, self.output_dir,
-                          len(later), step, os.path.basename(later[0])))
+                'step %d (%s ...)%s, which would mix with the new ones in '
+                'the averages; restart into another folder (-d) or move '
+                'them away' % (self.options.restart_file, self.output_dir,
+                               len(later), step,
+                               os.path.basename(later[0]), why))
 
     def _create_particles(self, particle_factory, *args, **kw):
         self._check_restart_folder()

@@ -498,6 +498,29 @@ def test_restart_among_later_outputs_is_refused(cheng_run, tmp_path):
     assert len(lines) == 1 and 'after its step' in lines[0], proc.stderr
 
 
+def test_continue_of_a_blown_up_run_is_refused(cheng_run, tmp_path):
+    """The guard's last dump has no budget record (it falls between the
+    records), so --continue would start from the output before it and
+    leave the dump among the new outputs: refused in one line, naming the
+    blow-up."""
+    folder = tmp_path/'blown'
+    shutil.copytree(str(cheng_run), str(folder))
+    last = get_files(str(folder))[-1]
+    step = int(load(last)['solver_data']['count'])
+    budget = json.loads((folder/'flow_budget.json').read_text())
+    budget['history'] = [r for r in budget['history'] if r['step'] != step]
+    (folder/'flow_budget.json').write_text(json.dumps(budget))
+    (folder/'blow_up.json').write_text(json.dumps(dict(
+        t=0.006, step=step, cause="non-finite au in array 'water'")))
+    proc = sphreaer('run', 'cheng_spillway', '--dp', '0.008', '--tf',
+                    '0.008', '--output-interval', '0.001', '-q', '-d',
+                    folder, '--continue', timeout=120)
+    assert proc.returncode == 2, proc.stderr
+    lines = [l for l in proc.stderr.strip().splitlines() if l]
+    assert len(lines) == 1 and 'blow-up dump of step %d' % step in \
+        lines[0], proc.stderr
+
+
 def test_restart_without_budget_record_is_refused(cheng_run, tmp_path):
     """A restart file without its run's flow_budget.json beside it could not
     continue the budgets: one line, exit status 2, before compiling."""
