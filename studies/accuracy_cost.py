@@ -323,10 +323,16 @@ def row(case):
         out.update(failed=True, blow_up=res['blow_up'])
         return out
     t4 = res.get('table4') or {}
+    # the points at the rule's depths for the run's q (results.json since
+    # stop 35; docs/geometry.md)
+    t4_dc = (res.get('points_dc_scaled') or {}).get('table4') or {}
     out.update(
         failed=False, t_end=res['t_end'], wall_time=res['wall_time'],
         particle_steps=res['particle_steps'], steps=res['steps'],
         mean_error=t4.get('mean_abs'), worst_error=t4.get('worst_abs'),
+        mean_error_dc=t4_dc.get('mean_abs'),
+        r_error_dc=(res.get('points_dc_scaled') or {}).get(
+            'r_double_prime_error'),
         r_error=res.get('r_double_prime_error'),
         # only a count from t = 0 prices the whole run
         cpu_time=res.get('cpu_time') if res.get('cpu_from_step') == 0
@@ -359,12 +365,16 @@ def write_table(rows, path, problem):
                 _pct(r['worst_error']), _pct(r['r_error']),
                 _pct(r['crest_error']), '%.0f' % r['wall_time'],
                 '-' if r['cpu_time'] is None else '%.0f' % r['cpu_time'],
-                '%.3g' % r['particle_steps'], '%d' % r['steps']]
+                '%.3g' % r['particle_steps'], '%d' % r['steps'],
+                '%s / %s' % (_pct(r.get('mean_error_dc')),
+                             _pct(r.get('r_error_dc')))]
     _write_markdown_table(
         rows, path, problem, ['t (s)', 'Table 4 mean error', 'worst point',
                               "r'' error", 'crest discharge',
                               'wall time (s)', 'processor time (s)',
-                              'particle-steps', 'steps'],
+                              'particle-steps', 'steps',
+                              "mean / r'' error at the points' rule depths "
+                              "(points_dc_scaled)"],
         cells)
 
 
