@@ -82,7 +82,7 @@ class ChengScene(SpillwayScene):
 
     def case_results(self, arrays, times, window):
         g = self.geometry
-        out = self._do_at_points(g.monitoring_points(), arrays, window)
+        out = self.do_at_points(g.monitoring_points(), arrays, window)
         # The second reading (stop 35): the rule of cheng_points.json (the
         # points at fractions of dc) at this run's q, where the file's
         # offsets are those of the printed q; at the hc reading they sit
@@ -91,11 +91,11 @@ class ChengScene(SpillwayScene):
         scale = g.dc_offset_scale()
         out['points_dc_scaled'] = dict(
             offset_scale=scale,
-            **self._do_at_points(g.monitoring_points(offset_scale=scale),
+            **self.do_at_points(g.monitoring_points(offset_scale=scale),
                                  arrays, window))
         return out
 
-    def _do_at_points(self, points, arrays, window):
+    def do_at_points(self, points, arrays, window):
         """Time-averaged DO at ``points`` over the outputs ``window``, with
         r'', E, E20 and the Table 4 errors from it."""
         px = np.array([p.x for p in points])

@@ -228,6 +228,26 @@ def test_cheng_short_run_writes_results(cheng_run):
         assert (cheng_run/png).stat().st_size > 1000
 
 
+def test_do_depth_profile_script_is_the_reports_reading(cheng_run):
+    """scripts/do_depth_profile.py averages the DO at the points as the
+    report does: at scale 1 results.json's points, at the rule's scale its
+    points_dc_scaled."""
+    sys.path.insert(0, os.path.join(ROOT, 'scripts'))
+    from do_depth_profile import depth_profile
+    res = json.loads((cheng_run/'results.json').read_text())
+    scale = res['points_dc_scaled']['offset_scale']
+    prof = depth_profile(str(cheng_run), [1.0, scale, 2.0])
+    for reading, key in ((prof[1.0], None), (prof[scale],
+                                             'points_dc_scaled')):
+        ref = res if key is None else res[key]
+        assert [p['do'] for p in reading['points']] == pytest.approx(
+            [p['do'] for p in ref['points']], rel=1e-12)
+        assert [(p['x'], p['y']) for p in reading['points']] == \
+            [(p['x'], p['y']) for p in ref['points']]
+    assert prof[2.0]['offset'] == pytest.approx(2*0.0054)
+    assert prof['dc_offset_scale'] == scale
+
+
 def test_crest_discharge_from_storage(cheng_run):
     """results.json's crest_from_storage is the slope over the averaging
     window of the water fed (flow_budget.json) minus the water upstream of

@@ -50,11 +50,14 @@ def test_record_is_consistent(path):
 
 
 #: every committed record, of both scenes (not the budgets of the parked
-#: runs under docs/validation/resume/: resume points, not records)
+#: runs under docs/validation/resume/: resume points, not records; nor the
+#: DO depth profiles under docs/validation/depth/, analyses of records'
+#: run folders by scripts/do_depth_profile.py)
 ALL_RECORDS = sorted(
     p for p in glob.glob(os.path.join(HERE, '..', 'docs', 'validation',
                                       '**', '*.json'), recursive=True)
-    if os.sep + 'resume' + os.sep not in p)
+    if os.sep + 'resume' + os.sep not in p and
+    os.sep + 'depth' + os.sep not in p)
 
 
 @pytest.mark.parametrize('path', ALL_RECORDS, ids=os.path.basename)
