@@ -93,6 +93,34 @@ class ChengScene(SpillwayScene):
             offset_scale=scale,
             **self.do_at_points(g.monitoring_points(offset_scale=scale),
                                  arrays, window))
+        out['bulk'] = self.bulk_do(arrays, window)
+        return out
+
+    def bulk_do(self, arrays, window):
+        """The third reading (stop 35): at the points' stations, the DO of
+        the whole flow crossing them, weighted by the water's flux
+        (:func:`probes.bulk_do`): point 1 over the vertical above the
+        crest, points 2-7 over the pseudo-bottom normal from their step
+        edges, each line 2 dc long at dp/2 spacing (the flow, the air over
+        it; points in the walls weigh nothing). No depth to choose."""
+        g = self.geometry
+        ds = 0.5*self.dp
+        s = np.arange(0.5*ds, 2.0*g.dc, ds)
+        nx, ny = g.chute_normal
+        outputs = [arrays[i] for i in window]
+        mean, points = [], []
+        for p in g.monitoring_points():
+            if p.anchor == 'crest':
+                px, py, tx, ty = 0.0*s, g.crest_elevation + s, 1.0, 0.0
+            else:
+                px, py = g.normal_line(p.step, s)
+                tx, ty = ny, -nx        # down the slope
+            C, flux = probes.bulk_do(outputs, px, py, tx, ty)
+            mean.append(C)
+            points.append(dict(number=p.number, step=p.step, do=C,
+                               discharge=flux*ds))
+        out = dict(points=points, line_length=float(s[-1] + 0.5*ds))
+        out.update(self._do_numbers(np.array(mean)))
         return out
 
     def do_at_points(self, points, arrays, window):
@@ -111,6 +139,12 @@ class ChengScene(SpillwayScene):
                                 step=p.step, do=mean[k],
                                 wet_fraction=wet[k])
                            for k, p in enumerate(points)])
+        out.update(self._do_numbers(mean))
+        return out
+
+    def _do_numbers(self, mean):
+        """r'', E, E20 and the Table 4 errors from the DO at points 1-7."""
+        out = {}
         Cd = mean[-1]
         Cs, Cu = self.scheme.Cs, self.Cu
         if np.isfinite(Cd):

@@ -113,6 +113,27 @@ def _holding_particles(arrays, names):
             if n in arrays and arrays[n].get_number_of_particles() > 0]
 
 
+def bulk_do(outputs, px, py, tx, ty):
+    """The flux-weighted ("mixing-cup") DO of the water crossing the line
+    of points (px, py), over the outputs ``outputs`` (a list of ``arrays``
+    dicts): sum over outputs and points of phi u_t C over the sum of phi
+    u_t, u_t = (u, v) . (tx, ty) the velocity along the flow (the line's
+    tangent normal to it), phi the water fraction (:func:`sample`). It is
+    the DO of a sample of the whole flow passing the section, with no
+    depth to choose; points without water (phi = 0) weigh nothing. Returns
+    (C_bulk, water flux per unit width averaged over the outputs, in units
+    of the line's spacing: multiply by it for m^2/s); C_bulk is NaN where
+    no water crossed."""
+    num = den = 0.0
+    for arrays in outputs:
+        s = sample(arrays, px, py)
+        ut = np.nan_to_num(s['u'])*tx + np.nan_to_num(s['v'])*ty
+        flux = s['phi']*ut
+        num += float(np.sum(flux*np.nan_to_num(s['C'])))
+        den += float(np.sum(flux))
+    return (num/den if den > 0 else float('nan')), den/max(len(outputs), 1)
+
+
 def section_discharge(arrays, x_section, width, names=WATER_ARRAYS):
     """Discharge per unit width (m^2/s) through the vertical section at
     ``x_section``: (1/width) sum of V_j u_j over the water particles within

@@ -58,6 +58,43 @@ def test_section_discharge_of_a_uniform_flow():
     assert q == pytest.approx(1.5*0.1, rel=1e-12)
 
 
+def test_bulk_do_weighs_by_the_flux():
+    """The flux-weighted DO over a vertical line: a still layer (C = 2,
+    u = 0) under a moving one (C = 8, u = 1.2), 0.06 m of air apart (more
+    than the kernel's reach from both), air over the top: only the moving water
+    counts, so the bulk DO is 8 exactly, and the line's flux is the moving
+    layer's discharge, 1.2 x 0.04 m^2/s (to the free surface's smoothing);
+    a uniform C is returned exactly whatever the velocity."""
+    dp = 0.01
+    xs, ys = lattice(0.0, 0.4, 0.0, 0.04, dp)
+    xm, ym = lattice(0.0, 0.4, 0.10, 0.14, dp)
+    xa, ya = lattice(0.0, 0.4, 0.04, 0.10, dp)     # air in the gap
+    xa2, ya2 = lattice(0.0, 0.4, 0.14, 0.24, dp)   # and over the top
+    xa, ya = np.concatenate([xa, xa2]), np.concatenate([ya, ya2])
+    still = make_phase('water', np.concatenate([xs, xm]),
+                       np.concatenate([ys, ym]), rho=1000.0, dp=dp,
+                       hdx=1.225)
+    still.add_property('C')
+    moving = ys.size + np.arange(xm.size)
+    still.u[moving] = 1.2
+    still.C[:] = 2.0
+    still.C[moving] = 8.0
+    air = make_phase('air', xa, ya, rho=1.09, dp=dp, hdx=1.225)
+    arrays = dict(water=still, air=air)
+    ds = 0.5*dp
+    line = np.arange(0.5*ds, 0.24, ds)
+    C, flux = probes.bulk_do([arrays, arrays], 0.2 + 0*line, line, 1.0, 0.0)
+    assert C == pytest.approx(8.0, rel=1e-12)
+    assert flux*ds == pytest.approx(1.2*0.04, rel=0.05)
+    still.C[:] = 5.0
+    assert probes.bulk_do([arrays], 0.2 + 0*line, line, 1.0, 0.0)[0] == \
+        pytest.approx(5.0, rel=1e-12)
+    # no water moving across the line: no bulk DO
+    still.u[:] = 0.0
+    assert np.isnan(probes.bulk_do([arrays], 0.2 + 0*line, line, 1.0,
+                                   0.0)[0])
+
+
 def test_water_upstream_of_a_section():
     arrays = _two_layers()
     # columns at x = 0.005, 0.015, ...: 20 of them below x = 0.2, each of
