@@ -216,6 +216,14 @@ def test_cheng_short_run_writes_results(cheng_run):
     for a, b in zip(res['points'][1:], scaled['points'][1:]):
         assert b['y'] - a['y'] == pytest.approx(
             0.6*0.0054*(10**(2/3) - 1), abs=1e-9)
+    # the third: the flux-weighted DO across the stations
+    bulk = res['bulk']
+    assert [p['number'] for p in bulk['points']] == list(range(1, 8))
+    # its lines span the chute's flow: the warm start's film carries q
+    # across stations 2-6 (measured 0.162-0.170 m^2/s at 4-6 ms)
+    for p in bulk['points'][1:6]:
+        assert p['discharge'] == pytest.approx(0.168, rel=0.06), p
+        assert 1.29 <= p['do'] <= 10.48
     _check_budgets(res)
     # DO: in + source + exchange - out = stored change, to round-off
     # (measured 3.6e-14 mg/m; the exchange with the buffers, which the
