@@ -333,6 +333,12 @@ def row(case):
         mean_error_dc=t4_dc.get('mean_abs'),
         r_error_dc=(res.get('points_dc_scaled') or {}).get(
             'r_double_prime_error'),
+        # the flux-weighted DO at the stations (since stop 35)
+        mean_error_bulk=((res.get('bulk') or {}).get('table4') or {}).get(
+            'mean_abs'),
+        worst_error_bulk=((res.get('bulk') or {}).get('table4') or {}).get(
+            'worst_abs'),
+        r_error_bulk=(res.get('bulk') or {}).get('r_double_prime_error'),
         r_error=res.get('r_double_prime_error'),
         # only a count from t = 0 prices the whole run
         cpu_time=res.get('cpu_time') if res.get('cpu_from_step') == 0
@@ -367,14 +373,19 @@ def write_table(rows, path, problem):
                 '-' if r['cpu_time'] is None else '%.0f' % r['cpu_time'],
                 '%.3g' % r['particle_steps'], '%d' % r['steps'],
                 '%s / %s' % (_pct(r.get('mean_error_dc')),
-                             _pct(r.get('r_error_dc')))]
+                             _pct(r.get('r_error_dc'))),
+                '%s / %s / %s' % (_pct(r.get('mean_error_bulk')),
+                                  _pct(r.get('worst_error_bulk')),
+                                  _pct(r.get('r_error_bulk')))]
     _write_markdown_table(
         rows, path, problem, ['t (s)', 'Table 4 mean error', 'worst point',
                               "r'' error", 'crest discharge',
                               'wall time (s)', 'processor time (s)',
                               'particle-steps', 'steps',
                               "mean / r'' error at the points' rule depths "
-                              "(points_dc_scaled)"],
+                              "(points_dc_scaled)",
+                              "mean / worst / r'' error, flux-weighted DO "
+                              "(bulk)"],
         cells)
 
 
