@@ -111,7 +111,8 @@ class ChengScene(SpillwayScene):
         mean, points = [], []
         for p in g.monitoring_points():
             if p.anchor == 'crest':
-                px, py, tx, ty = 0.0*s, g.crest_elevation + s, 1.0, 0.0
+                px, py, tx, ty = np.zeros_like(s), g.crest_elevation + s, \
+                    1.0, 0.0
             else:
                 px, py = g.normal_line(p.step, s)
                 tx, ty = ny, -nx        # down the slope

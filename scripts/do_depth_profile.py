@@ -17,8 +17,6 @@ water, r'' and the Table 4 mean error.
 """
 import argparse
 import json
-import os
-import sys
 
 import numpy as np
 from pysph.solver.utils import load
@@ -89,4 +87,4 @@ def main(argv=None):
 
 
 if __name__ == '__main__':
-    sys.exit(main() and 0)
+    main()

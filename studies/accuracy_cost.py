@@ -323,22 +323,20 @@ def row(case):
         out.update(failed=True, blow_up=res['blow_up'])
         return out
     t4 = res.get('table4') or {}
-    # the points at the rule's depths for the run's q (results.json since
-    # stop 35; docs/geometry.md)
-    t4_dc = (res.get('points_dc_scaled') or {}).get('table4') or {}
+    # the points at the rule's depths for the run's q, and the
+    # flux-weighted DO (results.json since stop 35; docs/geometry.md)
+    dc = res.get('points_dc_scaled') or {}
+    bulk = res.get('bulk') or {}
+    t4_dc, t4_bulk = dc.get('table4') or {}, bulk.get('table4') or {}
     out.update(
         failed=False, t_end=res['t_end'], wall_time=res['wall_time'],
         particle_steps=res['particle_steps'], steps=res['steps'],
         mean_error=t4.get('mean_abs'), worst_error=t4.get('worst_abs'),
         mean_error_dc=t4_dc.get('mean_abs'),
-        r_error_dc=(res.get('points_dc_scaled') or {}).get(
-            'r_double_prime_error'),
-        # the flux-weighted DO at the stations (since stop 35)
-        mean_error_bulk=((res.get('bulk') or {}).get('table4') or {}).get(
-            'mean_abs'),
-        worst_error_bulk=((res.get('bulk') or {}).get('table4') or {}).get(
-            'worst_abs'),
-        r_error_bulk=(res.get('bulk') or {}).get('r_double_prime_error'),
+        r_error_dc=dc.get('r_double_prime_error'),
+        mean_error_bulk=t4_bulk.get('mean_abs'),
+        worst_error_bulk=t4_bulk.get('worst_abs'),
+        r_error_bulk=bulk.get('r_double_prime_error'),
         r_error=res.get('r_double_prime_error'),
         # only a count from t = 0 prices the whole run
         cpu_time=res.get('cpu_time') if res.get('cpu_from_step') == 0

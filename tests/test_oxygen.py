@@ -8,6 +8,7 @@ import pytest
 from pysph.solver.utils import get_files, load
 
 from do_apps import DamBreakDO, DiffusionBlock
+from test_equations import ref_reaeration_K  # eq. (20) in NumPy
 
 erf = np.vectorize(math.erf)
 
@@ -95,14 +96,6 @@ def test_do_bounded_with_source(tmp_path):
     assert gained > 0.0
 
 
-def banerjee_K(speed, h, c, theta, sigma, alpha, nu_w):
-    """eq. (20) in NumPy, Re = |u| 2h/(nu_w + alpha h c/8) (docs/theory.md
-    reading 12), for the tests below."""
-    Re = speed*2.0*h/(nu_w + alpha*h*c/8.0)
-    bracket = 0.3*(2.83*Re**0.75 - 2.14*Re**(2.0/3.0))
-    return theta*speed*bracket**0.25/np.sqrt(Re)/np.sqrt(sigma)
-
-
 def test_flat_interface_flux_is_2_1_K(tmp_path):
     """What K means in this model: through a flat, frozen interface the
     water takes up DO at 2.1 K (Cs - C) per unit area, not K (Cs - C).
@@ -129,8 +122,10 @@ def test_flat_interface_flux_is_2_1_K(tmp_path):
     length = mid.sum()/round(0.1/dp)*dp  # columns x dp
     assert np.all(w.C[mid] < sch.Cs)
     velocity = np.sum((w.m/w.rho*w.S_C/(sch.Cs - w.C))[mid])/length
-    K = banerjee_K(1.0, w.h[0], sch.c0_water, sch.theta, sch.schmidt_K,
-                   sch.alpha, sch.nu_water)
+    one = dict(u=np.array([1.0]), v=np.array([0.0]), h=w.h[:1],
+               cs=np.array([sch.c0_water]))
+    K = ref_reaeration_K(dict(water=one), sch.theta, sch.schmidt_K,
+                         sch.alpha, sch.nu_water)[0][0]
     assert K > 0.0
     assert velocity/K == pytest.approx(4.0*11.0/21.0, rel=1e-9)
 
