@@ -1,0 +1,4 @@
+# ChengCost's dp0.00799 case (studies/accuracy_cost.py), started in stop 35 (commit 143904a) from t = 0 and parked in stop 35 at t = 0.54 s (step 132794; about 8189 s of the run's wall time, one thread at nice 19 beside the other case and CI, some 900 s of it stopped with SIGSTOP during CI's MPI tests).
+# unpark: scripts/park_run.sh --unpark accuracy_cost_dp0.00799 outputs/accuracy_cost/accuracy_cost/dp0.00799
+# then continue with the command below (or python studies/accuracy_cost.py ChengCost, whose command it is)
+cd /work/main && OMP_NUM_THREADS=1 OMP_WAIT_POLICY=passive .venv/bin/sphreaer run cheng_spillway --continue --sigma-K 500 --theta 0.6691 --tf 3 --output-interval 0.02 --average-from 2.6 --dp=0.00799 --warm-start-film=viscous --wall-pressure=dynamic -d outputs/accuracy_cost/accuracy_cost/dp0.00799 >> outputs/accuracy_cost/accuracy_cost/dp0.00799.log 2>&1
