@@ -749,17 +749,29 @@ def _theta_list(text):
             'comma-separated numbers expected, got %r' % text)
 
 
+def _mpi_ranks():
+    """The number of MPI ranks of this run: the size of MPI's world where
+    MPI is running (PySPH's Application initialises it in a parallel
+    build, before the options are read), else what the launchers put in
+    the environment (Open MPI; PMI: MPICH, Intel MPI, Slurm's srun)."""
+    import os
+    import sys
+    mpi = sys.modules.get('mpi4py.MPI')
+    if mpi is not None and mpi.Is_initialized() and not mpi.Is_finalized():
+        return mpi.COMM_WORLD.Get_size()
+    return max(int(os.environ.get(v, '1') or 1) for v in
+               ('OMPI_COMM_WORLD_SIZE', 'PMI_SIZE'))
+
+
 def _tracers_here(options):
     """The tracers are stepped in NumPy on the host (VerletIntegrator.
     step_tracers) and have not been run across MPI ranks: say so before
     compiling rather than give wrong DO."""
-    import os
     if getattr(options, 'with_opencl', False) or \
             getattr(options, 'with_cuda', False):
         raise InputError('--tracer-thetas runs on the Cython backend only '
                          '(serial or --openmp), not --opencl or --cuda')
-    ranks = max(int(os.environ.get(v, '1') or 1) for v in
-                ('OMPI_COMM_WORLD_SIZE', 'PMI_SIZE'))
+    ranks = _mpi_ranks()
     if ranks > 1:
         raise InputError('--tracer-thetas runs on one MPI rank only (%d '
                          'ranks here)' % ranks)

@@ -327,6 +327,21 @@ def test_sphreaer_run_under_mpirun(tmp_path):
     assert sorted(owners) == list(range(RANKS))
 
 
+def test_tracers_are_refused_on_two_ranks(tmp_path):
+    """The DO tracers run on one rank only: refused before compiling, on
+    MPI's own count of ranks (the launcher's variables removed)."""
+    out = tmp_path / 'cheng'
+    proc, _ = launch(['env', '-u', 'OMPI_COMM_WORLD_SIZE', '-u', 'PMI_SIZE',
+                      sys.executable, '-m', 'sphreaer_pysph.cli', 'run',
+                      'cheng_spillway', '--tracer-thetas', '0.2', '-d', out],
+                     RANKS, cwd=tmp_path)
+    assert proc.returncode != 0
+    assert ('--tracer-thetas runs on one MPI rank only (%d ranks here)'
+            % RANKS) in proc.stderr, proc.stderr[-2000:]
+    assert 'Traceback' not in proc.stderr
+    assert not list(out.glob('*.hdf5'))
+
+
 def test_blow_up_on_one_rank_stops_every_rank(tmp_path):
     """A particle far outside the tank, seen by one rank's guard: every
     rank stops with the message (before the collective fix, the other rank

@@ -68,8 +68,33 @@ def test_tracers_refuse_a_backend_they_do_not_run_on(monkeypatch):
     with pytest.raises(InputError, match='Cython backend only'):
         _tracers_here(Options())
     Options.with_opencl = False
+    # without MPI running, the launchers' environment says how many ranks
+    monkeypatch.setitem(sys.modules, 'mpi4py.MPI', None)
     monkeypatch.setenv('OMPI_COMM_WORLD_SIZE', '2')
-    with pytest.raises(InputError, match='one MPI rank only'):
+    with pytest.raises(InputError, match=r'one MPI rank only \(2 ranks'):
+        _tracers_here(Options())
+    monkeypatch.delenv('OMPI_COMM_WORLD_SIZE')
+    monkeypatch.setenv('PMI_SIZE', '4')
+    with pytest.raises(InputError, match=r'\(4 ranks'):
+        _tracers_here(Options())
+    monkeypatch.delenv('PMI_SIZE')
+    _tracers_here(Options())
+
+    # with MPI running, its world's size counts, whatever the environment
+    class World:
+        def Get_size(self):
+            return 3
+
+    class MPI:
+        COMM_WORLD = World()
+
+        def Is_initialized():
+            return True
+
+        def Is_finalized():
+            return False
+    monkeypatch.setitem(sys.modules, 'mpi4py.MPI', MPI)
+    with pytest.raises(InputError, match=r'\(3 ranks'):
         _tracers_here(Options())
 
 
