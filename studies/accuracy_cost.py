@@ -28,7 +28,9 @@ Its baseline case is the command of the pre-registered record
 study was defined on the printed q (5 s, averaged over 4.2-5.0 s), whose
 film stalls; it was never run. The levers, each against that baseline:
 
-* resolution: dp = 0.008, 0.006, 0.004 (the paper's);
+* resolution: dp = 0.008, 0.006, 0.004 (the paper's; that one is run
+  once, by issue 4's full-size test, whose DO tracer at the study's
+  theta is the study's row: ``ChengCost.borrowed``);
 * the air's sound speed: the paper's B_air = B_water against c_air = 40 m/s
   (which needs ``--water-continuity water-walls``, docs/theory.md 19);
 * the air: the 0.15 m duct over the flow against one twice as deep
@@ -79,6 +81,12 @@ ROOT = os.path.dirname(HERE)
 sys.path.insert(0, ROOT)
 
 from sphreaer_pysph.guard import read_blow_up  # noqa: E402
+
+#: the resume points of the cases parked between sessions
+RESUME = os.path.join(ROOT, 'docs', 'validation', 'resume')
+#: issue 4's full-size record (tests/test_validation.py writes it)
+VALIDATION_RECORD = os.path.join(ROOT, 'docs', 'validation',
+                                 'cheng_dp004_validation.json')
 
 
 def sphreaer():
@@ -153,6 +161,16 @@ class ChengCost(Problem):
     }
     #: the case that the cost table divides by
     reference = 'dp0.008'
+    #: case -> (the record of a run made elsewhere, the theta of its DO
+    #: tracer that is the case's DO): the paper's resolution is run once,
+    #: by issue 4's full-size test (tests/test_validation.py: theta = 0.2,
+    #: with the study's theta among its tracers; the tracers leave the
+    #: flow unchanged to the bit, tests/test_tracers.py), not again here
+    borrowed = {'dp0.004': (VALIDATION_RECORD, 0.6691)}
+    #: row name -> (case, theta): the DO of a case's run at one of its
+    #: tracers' thetas (the flow, the cost and the budgets are that run's)
+    tracer_rows = {'theta_bulk@0.6691': ('theta_bulk', 0.6691),
+                   'theta_bulk@0.2': ('theta_bulk', 0.2)}
 
     def get_name(self):
         return 'accuracy_cost'
@@ -164,7 +182,7 @@ class ChengCost(Problem):
                     self.average_from))
         self.cases = []
         for name, options in self.levers.items():
-            if name in self.recorded:
+            if name in self.recorded or name in self.borrowed:
                 continue
             params = dict(self.baseline)
             params.update(options)
@@ -180,10 +198,29 @@ class ChengCost(Problem):
         the cases the study runs."""
         rows = []
         for name, path in self.recorded.items():
-            params = dict(self.baseline)
-            params.update(self.levers[name])
-            rows.append(row(Recorded(name, params, path)))
-        return rows + [row(case) for case in self.cases]
+            rows.append(row(Recorded(name, self.params(name), path)))
+        rows += [row(case) for case in self.cases]
+        for name, (path, theta) in self.borrowed.items():
+            params = dict(self.params(name), theta=theta, tracer_of=(
+                os.path.splitext(os.path.basename(path))[0]))
+            if os.path.exists(path):
+                rows.append(row(Recorded(name, params, path), theta))
+            else:
+                rows.append(dict(name=name, params=params, blow_up=None,
+                                 failed=True, started=False))
+        cases = dict((c.name, c) for c in self.cases)
+        for name, (of, theta) in self.tracer_rows.items():
+            case = cases.get(of) or Recorded(of, None, self.recorded[of])
+            params = dict(self.params(of), theta=theta, tracer_of=of)
+            params.pop('tracer_thetas', None)
+            rows.append(dict(row(case, theta), name=name, params=params))
+        return rows
+
+    def params(self, name):
+        """The options of case ``name``: the baseline's and its own."""
+        params = dict(self.baseline)
+        params.update(self.levers[name])
+        return params
 
     def run(self):
         self.make_output_dir()
@@ -214,7 +251,7 @@ class Smoke(ChengCost):
     output_interval = 0.0025
     levers = {'dp0.008': {},
               'dry_start': dict(no_warm_start=None)}
-    recorded = {}
+    recorded = borrowed = tracer_rows = {}
 
     def get_name(self):
         return 'accuracy_cost_smoke'
@@ -239,7 +276,7 @@ class ChengLeverCost(ChengCost):
     average_from = 0.0
     output_interval = 0.005
     fixed = '--sigma-K 500'
-    recorded = {}
+    recorded = borrowed = tracer_rows = {}
     #: one case at a time, so that the cases are timed alike
     n_core = 2
     baseline = dict(dp=0.006, reading='printed')
@@ -315,15 +352,22 @@ def _write_markdown_table(rows, path, problem, columns, cells):
         f.write('\n'.join(lines) + '\n')
 
 
-def row(case):
+def row(case, theta=None):
     """The study's numbers of one finished case, from its results.json;
     a case that blew up (its folder's blow_up.json, written by the guard)
     is a row too, with the time, step and cause; a case with neither is
-    still running or was stopped."""
+    still running or was stopped. With ``theta``, the DO readings are
+    those of the run's tracer at that theta (:func:`at_tracer`)."""
     path = case.input_path('results.json')
     out = dict(name=case.name, params=case.params, blow_up=None)
     if not os.path.exists(path):
         folder = os.path.dirname(path)
+        # a case parked between sessions (docs/validation/resume/) may have
+        # no folder on this machine
+        parked = os.path.join(RESUME, 'accuracy_cost_' +
+                              os.path.basename(folder))
+        if not os.path.isdir(folder) and os.path.isdir(parked):
+            folder = parked
         out['failed'] = True
         out['started'] = os.path.isdir(folder)
         out['blow_up'] = read_blow_up(folder)
@@ -334,6 +378,8 @@ def row(case):
     if res.get('blow_up') is not None:  # `sphreaer report` of a blow-up
         out.update(failed=True, blow_up=res['blow_up'])
         return out
+    if theta is not None:
+        res = at_tracer(res, theta, path)
     t4 = res.get('table4') or {}
     # the points at the rule's depths for the run's q, and the
     # flux-weighted DO (results.json since stop 35; docs/geometry.md)
@@ -360,6 +406,22 @@ def row(case):
         if isinstance(res.get('particles_final'), dict)
         else res.get('particles_final'))
     return out
+
+
+def at_tracer(res, theta, path):
+    """A run's results.json ``res`` with its DO readings (Table 4, r'',
+    the points, E) taken from its DO tracer at ``theta`` (results.json
+    ``tracers``, docs/results.md); its flow, cost and budgets unchanged.
+    An error names the record when the run carries no such tracer."""
+    for tracer in res.get('tracers') or []:
+        if abs(tracer['theta'] - theta) <= 1e-12*abs(theta):
+            out = dict(res)
+            out.update((key, value) for key, value in tracer.items()
+                       if key != 'theta')
+            return out
+    raise ValueError('%s has no DO tracer at theta = %g (its tracers: %s)' % (
+        path, theta, [t['theta'] for t in res.get('tracers') or []]
+        or 'none'))
 
 
 def _reached(folder):

@@ -323,3 +323,124 @@ def test_cost_study_recorded_cases_are_those_commands(tmp_path):
             assert rec['averaging']['t_from'] == study.average_from
             assert rows[name]['mean_error'] == rec['table4']['mean_abs']
             assert rows[name]['steps'] == rec['steps']
+
+
+def _with_tracers(tmp_path):
+    """A case folder whose results.json is RECORD with two DO tracers."""
+    with open(RECORD) as f:
+        rec = json.load(f)
+    rec['tracers'] = [
+        dict(theta=0.6691, table4=dict(mean_abs=0.12, worst_abs=0.25),
+             r_double_prime_error=-0.06, points=[dict(do=1.3)]*7,
+             bulk=dict(table4=dict(mean_abs=0.2, worst_abs=0.3),
+                       r_double_prime_error=0.1)),
+        dict(theta=0.2, table4=dict(mean_abs=0.48, worst_abs=0.6),
+             r_double_prime_error=-0.34, points=[dict(do=1.29)]*7)]
+    folder = tmp_path/'theta_bulk'
+    folder.mkdir()
+    (folder/'results.json').write_text(json.dumps(rec))
+    return rec, _Case(str(folder), 'theta_bulk', {})
+
+
+def test_row_at_a_tracer_reads_its_do_and_the_runs_cost(tmp_path):
+    rec, case = _with_tracers(tmp_path)
+    own = accuracy_cost.row(case)
+    assert own['mean_error'] == rec['table4']['mean_abs']
+    at = accuracy_cost.row(case, 0.2)
+    assert (at['mean_error'], at['worst_error'], at['r_error']) == \
+        (0.48, 0.6, -0.34)
+    assert at['do'] == [1.29]*7
+    # a reading the tracer does not carry is not taken from the run's DO
+    assert at['mean_error_bulk'] is None
+    assert accuracy_cost.row(case, 0.6691)['worst_error_bulk'] == 0.3
+    for key in ('wall_time', 'steps', 'particle_steps', 'crest_error',
+                't_end', 'particles'):
+        assert at[key] == own[key], key
+    with pytest.raises(ValueError, match=r'theta_bulk.*no DO tracer at '
+                       r'theta = 0.5 \(its tracers: \[0.6691, 0.2\]\)'):
+        accuracy_cost.row(case, 0.5)
+    del rec['tracers']
+    (tmp_path/'theta_bulk'/'results.json').write_text(json.dumps(rec))
+    with pytest.raises(ValueError, match='its tracers: none'):
+        accuracy_cost.row(case, 0.2)
+
+
+def test_cost_study_tracer_rows(tmp_path):
+    """theta_bulk's tracers are rows of their own (the DO at their theta,
+    the run's cost), labelled with their theta and the case they ride."""
+    study = accuracy_cost.ChengCost
+    sim = tmp_path/'sim'
+    problem = study(str(sim), str(tmp_path/'out'))
+    folder = os.path.dirname(dict((c.name, c) for c in problem.cases)[
+        'theta_bulk'].input_path('results.json'))
+    os.makedirs(folder)
+    _, case = _with_tracers(tmp_path)
+    shutil.copy(case.input_path('results.json'), folder)
+    rows = dict((r['name'], r) for r in problem.rows())
+    low = rows['theta_bulk@0.2']
+    assert low['mean_error'] == 0.48 and not low['failed']
+    assert low['params']['theta'] == 0.2
+    assert low['params']['tracer_of'] == 'theta_bulk'
+    assert 'tracer_thetas' not in low['params']
+    assert rows['theta_bulk@0.6691']['r_error'] == -0.06
+    assert rows['theta_bulk']['wall_time'] == low['wall_time']
+    for name, (of, theta) in study.tracer_rows.items():
+        assert theta in [float(t) for t in
+                         study.levers[of]['tracer_thetas'].split(',')], name
+
+
+def test_cost_study_takes_dp0004_from_the_validation_run(tmp_path):
+    """The paper's resolution is run once, by tests/test_validation.py:
+    the study's dp0.004 case is that run's tracer at the study's theta,
+    the same flow as the command the study would run (the tracers leave
+    the flow unchanged to the bit, tests/test_tracers.py)."""
+    sys.path.insert(0, HERE)
+    import test_validation
+    from sphreaer_pysph import ReaerationScheme
+    study = accuracy_cost.ChengCost
+    path, theta = study.borrowed['dp0.004']
+    assert os.path.samefile(os.path.dirname(path),
+                            os.path.dirname(test_validation.RECORD))
+    assert os.path.basename(path) == os.path.basename(test_validation.RECORD)
+    problem = study(str(tmp_path/'a'), str(tmp_path/'b'))
+    assert 'dp0.004' not in [c.name for c in problem.cases]
+
+    class Everything(study):
+        borrowed = {}
+    ours = _options(dict((c.name, c.command) for c in Everything(
+        str(tmp_path/'c'), str(tmp_path/'d')).cases)['dp0.004'])
+    theirs = _options('sphreaer run ' + ' '.join(
+        test_validation.VALIDATION_ARGS))
+    assert float(ours.pop('--theta')) == theta
+    assert theta in [float(t) for t in
+                     theirs.pop('--tracer-thetas').split(',')]
+    # the study spells out the scene's default walls
+    assert ours.pop('--wall-pressure') == 'dynamic' == \
+        ReaerationScheme([], [], [], dim=2, dp=0.01).wall_pressure
+    assert ours == theirs
+    # not run yet: a row that says so, not another case's numbers
+    rows = dict((r['name'], r) for r in problem.rows())
+    if not os.path.exists(path):
+        assert rows['dp0.004']['failed']
+        assert not rows['dp0.004']['started']
+    # the study's other problems run their own cases
+    for other in (accuracy_cost.Smoke, accuracy_cost.ChengLeverCost):
+        assert other.borrowed == {} and other.tracer_rows == {}
+    assert 'dp0.004' in [c.name for c in accuracy_cost.ChengLeverCost(
+        str(tmp_path/'e'), str(tmp_path/'f')).cases]
+
+
+def test_parked_case_row_says_how_far_it_got(tmp_path, monkeypatch):
+    """A case parked in docs/validation/resume/ with no folder on this
+    machine reads its progress from the parked flow_budget.json."""
+    parked = tmp_path/'resume'/'accuracy_cost_dp0.006'
+    parked.mkdir(parents=True)
+    (parked/'flow_budget.json').write_text(json.dumps(dict(history=[
+        dict(t=0.0, step=0), dict(t=0.6, step=196904)])))
+    monkeypatch.setattr(accuracy_cost, 'RESUME', str(tmp_path/'resume'))
+    r = accuracy_cost.row(_Case(str(tmp_path/'sim'/'dp0.006'), 'dp0.006',
+                                {}))
+    assert r['failed'] and r['started'] and r['reached'] == (0.6, 196904)
+    r = accuracy_cost.row(_Case(str(tmp_path/'sim'/'alpha0.01'),
+                                'alpha0.01', {}))
+    assert not r['started']

@@ -37,11 +37,18 @@ RECORD = os.path.join(ROOT, 'docs', 'validation',
 #: two-phase flow (item 12 there, dp = 0.008: steady from about 2 s), 3 s
 #: long and averaged over 2.6-3.0 s as that record. (Until stop 22: the
 #: printed q, 5 s, averaged over 4.2-5.0 s; never run.)
+#: With the DO at the fitted thetas as tracers on the same flow (added in
+#: stop 38, before the run was started): 0.6691, fitted on the dp = 0.008
+#: baseline's r'' at the data file's points (docs/validation.md item 11),
+#: is also the accuracy-cost study's dp0.004 row (studies/accuracy_cost.py
+#: ``borrowed``: the paper's resolution is run once); 0.5431, fitted on
+#: the dp = 0.008 dry start's flux-weighted r'' (docs/accuracy_cost.md,
+#: theta_bulk). At dp = 0.004 every reading of both is a prediction.
 VALIDATION_ARGS = [
     'cheng_spillway', '--dp', '0.004', '--tf', '3.0',
     '--output-interval', '0.02', '--average-from', '2.6',
-    '--sigma-K', '500', '--warm-start-film', 'viscous', '--openmp',
-    '--continue']
+    '--sigma-K', '500', '--warm-start-film', 'viscous',
+    '--tracer-thetas', '0.6691,0.5431', '--openmp', '--continue']
 
 
 @pytest.mark.validation
