@@ -498,6 +498,15 @@ class ReaerationScheme(Scheme):
             steppers.update(extra_steppers)
         cls = integrator_cls if integrator_cls is not None \
             else VerletIntegrator
+        if self.tracer_thetas and not (
+                issubclass(cls, VerletIntegrator) and
+                isinstance(steppers.get(self.water), FluidDOStep)):
+            # only VerletIntegrator.step_tracers steps them, on the water
+            # that FluidDOStep steps: anything else would leave them at Cu
+            raise InputError(
+                '--tracer-thetas needs the VerletIntegrator and the water '
+                'stepped by FluidDOStep, got %s and %s' % (
+                    cls.__name__, type(steppers.get(self.water)).__name__))
         integrator = cls(**steppers)
         kw.setdefault('dt', self.get_timestep())
         kw.setdefault('adaptive_timestep', True)

@@ -98,6 +98,20 @@ def test_tracers_refuse_a_backend_they_do_not_run_on(monkeypatch):
         _tracers_here(Options())
 
 
+def test_tracers_refuse_an_integrator_that_does_not_step_them():
+    from pysph.sph.integrator import EPECIntegrator
+    from sphreaer_pysph.integrator import FluidStep
+    _scheme(tracer_thetas=(0.2,)).configure_solver()
+    with pytest.raises(InputError, match='EPECIntegrator and FluidDOStep'):
+        _scheme(tracer_thetas=(0.2,)).configure_solver(
+            integrator_cls=EPECIntegrator)
+    with pytest.raises(InputError, match='VerletIntegrator and FluidStep'):
+        _scheme(tracer_thetas=(0.2,)).configure_solver(
+            extra_steppers=dict(water=FluidStep()))
+    # without tracers another integrator is the user's to choose
+    _scheme().configure_solver(integrator_cls=EPECIntegrator)
+
+
 def test_tracer_thetas_option_is_one_line_error_on_bad_text(tmp_path):
     proc = subprocess.run(
         [sys.executable, '-m', 'sphreaer_pysph.cli', 'run', 'cheng_spillway',
