@@ -78,6 +78,9 @@ def main():
     parser.add_argument('--steps', type=int, default=1800)
     parser.add_argument('--reps', type=int, default=3)
     args = parser.parse_args()
+    if args.steps < 2*EVERY:
+        parser.error('--steps must be at least %d (two budget records after '
+                     'the start)' % (2*EVERY))
     files = [os.path.basename(f) for f in
              get_files(args.run_dir, fname='cheng_spillway')]
     states = {'start': files[0], 'later': files[-1]}

@@ -29,8 +29,8 @@ study was defined on the printed q (5 s, averaged over 4.2-5.0 s), whose
 film stalls; it was never run. The levers, each against that baseline:
 
 * resolution: dp = 0.008, 0.006, 0.004 (the paper's; that one is run
-  once, by issue 4's full-size test, whose DO tracer at the study's
-  theta is the study's row: ``ChengCost.borrowed``);
+  once, by issue 4's full-size test with the study's options and theta,
+  whose record is the study's row: ``ChengCost.borrowed``);
 * the air's sound speed: the paper's B_air = B_water against c_air = 40 m/s
   (which needs ``--water-continuity water-walls``, docs/theory.md 19);
 * the air: the 0.15 m duct over the flow against one twice as deep
@@ -84,9 +84,16 @@ from sphreaer_pysph.guard import read_blow_up  # noqa: E402
 
 #: the resume points of the cases parked between sessions
 RESUME = os.path.join(ROOT, 'docs', 'validation', 'resume')
-#: issue 4's full-size record (tests/test_validation.py writes it)
+#: issue 4's full-size run (tests/test_validation.py): its record and
+#: the folder it runs in (by default)
 VALIDATION_RECORD = os.path.join(ROOT, 'docs', 'validation',
                                  'cheng_dp004_validation.json')
+VALIDATION_RUN = os.path.join(ROOT, 'validation_runs', 'cheng_dp004')
+#: the DO readings of a results.json that a DO tracer carries at its own
+#: theta (results.json ``tracers``, docs/results.md)
+DO_READINGS = ('points', 'r_double_prime', 'r_double_prime_error', 'E',
+               'E20', 'water_temperature', 'table4', 'points_dc_scaled',
+               'bulk')
 
 
 def sphreaer():
@@ -161,12 +168,14 @@ class ChengCost(Problem):
     }
     #: the case that the cost table divides by
     reference = 'dp0.008'
-    #: case -> (the record of a run made elsewhere, the theta of its DO
-    #: tracer that is the case's DO): the paper's resolution is run once,
-    #: by issue 4's full-size test (tests/test_validation.py: theta = 0.2,
-    #: with the study's theta among its tracers; the tracers leave the
-    #: flow unchanged to the bit, tests/test_tracers.py), not again here
-    borrowed = {'dp0.004': (VALIDATION_RECORD, 0.6691)}
+    #: case -> (its record, the folder its run writes): a case run
+    #: elsewhere with the case's options and more. The paper's resolution
+    #: is run once, by issue 4's full-size test (tests/test_validation.py:
+    #: the study's options and theta, with DO tracers at 0.2 and 0.5431,
+    #: which leave the flow unchanged to the bit, tests/test_tracers.py,
+    #: on two OpenMP threads): its DO and flow are the case's, its cost
+    #: is not one thread's (compare its particle-steps)
+    borrowed = {'dp0.004': (VALIDATION_RECORD, VALIDATION_RUN)}
     #: row name -> (case, theta): the DO of a case's run at one of its
     #: tracers' thetas (the flow, the cost and the budgets are that run's)
     tracer_rows = {'theta_bulk@0.6691': ('theta_bulk', 0.6691),
@@ -200,17 +209,23 @@ class ChengCost(Problem):
         for name, path in self.recorded.items():
             rows.append(row(Recorded(name, self.params(name), path)))
         rows += [row(case) for case in self.cases]
-        for name, (path, theta) in self.borrowed.items():
-            params = dict(self.params(name), theta=theta, tracer_of=(
-                os.path.splitext(os.path.basename(path))[0]))
-            if os.path.exists(path):
-                rows.append(row(Recorded(name, params, path), theta))
-            else:
-                rows.append(dict(name=name, params=params, blow_up=None,
-                                 failed=True, started=False))
+        for name, (record, folder) in self.borrowed.items():
+            params = dict(self.params(name), run_by='pytest -m validation')
+            # the record once it is written; until then the run's folder
+            # (its progress, a blow-up, or its results.json)
+            path = record if os.path.exists(record) else os.path.join(
+                folder, 'results.json')
+            rows.append(row(Recorded(name, params, path)))
         cases = dict((c.name, c) for c in self.cases)
         for name, (of, theta) in self.tracer_rows.items():
-            case = cases.get(of) or Recorded(of, None, self.recorded[of])
+            if of in cases:
+                case = cases[of]
+            elif of in self.recorded:
+                case = Recorded(of, None, self.recorded[of])
+            else:
+                raise ValueError('tracer row %r rides case %r, which %s '
+                                 'neither records nor runs' % (
+                                     name, of, type(self).__name__))
             params = dict(self.params(of), theta=theta, tracer_of=of)
             params.pop('tracer_thetas', None)
             rows.append(dict(row(case, theta), name=name, params=params))
@@ -251,7 +266,7 @@ class Smoke(ChengCost):
     output_interval = 0.0025
     levers = {'dp0.008': {},
               'dry_start': dict(no_warm_start=None)}
-    recorded = borrowed = tracer_rows = {}
+    recorded, borrowed, tracer_rows = {}, {}, {}
 
     def get_name(self):
         return 'accuracy_cost_smoke'
@@ -276,7 +291,7 @@ class ChengLeverCost(ChengCost):
     average_from = 0.0
     output_interval = 0.005
     fixed = '--sigma-K 500'
-    recorded = borrowed = tracer_rows = {}
+    recorded, borrowed, tracer_rows = {}, {}, {}
     #: one case at a time, so that the cases are timed alike
     n_core = 2
     baseline = dict(dp=0.006, reading='printed')
@@ -362,16 +377,18 @@ def row(case, theta=None):
     out = dict(name=case.name, params=case.params, blow_up=None)
     if not os.path.exists(path):
         folder = os.path.dirname(path)
-        # a case parked between sessions (docs/validation/resume/) may have
-        # no folder on this machine
-        parked = os.path.join(RESUME, 'accuracy_cost_' +
-                              os.path.basename(folder))
-        if not os.path.isdir(folder) and os.path.isdir(parked):
+        # a case parked between sessions (docs/validation/resume/, named
+        # <problem>_<case>) may have no folder on this machine
+        parked = os.path.join(RESUME, '%s_%s' % (
+            os.path.basename(os.path.dirname(folder)),
+            os.path.basename(folder)))
+        is_parked = not os.path.isdir(folder) and os.path.isdir(parked)
+        if is_parked:
             folder = parked
         out['failed'] = True
         out['started'] = os.path.isdir(folder)
         out['blow_up'] = read_blow_up(folder)
-        out['reached'] = _reached(folder)
+        out['reached'] = _reached(folder, is_parked)
         return out
     with open(path) as f:
         res = json.load(f)
@@ -415,7 +432,11 @@ def at_tracer(res, theta, path):
     An error names the record when the run carries no such tracer."""
     for tracer in res.get('tracers') or []:
         if abs(tracer['theta'] - theta) <= 1e-12*abs(theta):
-            out = dict(res)
+            # none of the run's own DO readings stays, where the tracer
+            # lacks one
+            drop = set(DO_READINGS) | set(tracer)
+            out = dict((key, value) for key, value in res.items()
+                       if key not in drop)
             out.update((key, value) for key, value in tracer.items()
                        if key != 'theta')
             return out
@@ -424,12 +445,20 @@ def at_tracer(res, theta, path):
         or 'none'))
 
 
-def _reached(folder):
+def _reached(folder, parked=False):
     """(t, step) of the last budget record of an unfinished case's
-    flow_budget.json (written at every output), or None."""
+    flow_budget.json (written at every output), or None; of a parked
+    case, the record of its last output file, where it resumes (its
+    history may run past it)."""
     try:
         with open(os.path.join(folder, 'flow_budget.json')) as f:
-            last = json.load(f)['history'][-1]
+            history = json.load(f)['history']
+        last = history[-1]
+        if parked:
+            step = max(int(m.group(1)) for m in (
+                re.match(r'.*_(\d+)\.hdf5$', name)
+                for name in os.listdir(folder)) if m)
+            last = [r for r in history if r['step'] == step][-1]
     except (OSError, ValueError, KeyError, IndexError):
         return None
     return last['t'], last['step']

@@ -326,9 +326,13 @@ def test_cost_study_recorded_cases_are_those_commands(tmp_path):
 
 
 def _with_tracers(tmp_path):
-    """A case folder whose results.json is RECORD with two DO tracers."""
+    """A case folder whose results.json is RECORD with two DO tracers (and
+    a flux-weighted reading of the run's own DO, which one tracer
+    lacks)."""
     with open(RECORD) as f:
         rec = json.load(f)
+    rec['bulk'] = dict(table4=dict(mean_abs=0.05, worst_abs=0.07),
+                       r_double_prime_error=0.01)
     rec['tracers'] = [
         dict(theta=0.6691, table4=dict(mean_abs=0.12, worst_abs=0.25),
              r_double_prime_error=-0.06, points=[dict(do=1.3)]*7,
@@ -346,12 +350,13 @@ def test_row_at_a_tracer_reads_its_do_and_the_runs_cost(tmp_path):
     rec, case = _with_tracers(tmp_path)
     own = accuracy_cost.row(case)
     assert own['mean_error'] == rec['table4']['mean_abs']
+    assert own['mean_error_bulk'] == 0.05
     at = accuracy_cost.row(case, 0.2)
     assert (at['mean_error'], at['worst_error'], at['r_error']) == \
         (0.48, 0.6, -0.34)
     assert at['do'] == [1.29]*7
     # a reading the tracer does not carry is not taken from the run's DO
-    assert at['mean_error_bulk'] is None
+    assert at['mean_error_bulk'] is None and at['r_error_dc'] is None
     assert accuracy_cost.row(case, 0.6691)['worst_error_bulk'] == 0.3
     for key in ('wall_time', 'steps', 'particle_steps', 'crest_error',
                 't_end', 'particles'):
@@ -365,7 +370,20 @@ def test_row_at_a_tracer_reads_its_do_and_the_runs_cost(tmp_path):
         accuracy_cost.row(case, 0.2)
 
 
-def test_cost_study_tracer_rows(tmp_path):
+@pytest.fixture
+def no_parked_cases(tmp_path, monkeypatch):
+    """The study's tables as on a machine with nothing parked and no
+    validation record (the repository's own do not leak into a test)."""
+    monkeypatch.setattr(accuracy_cost, 'RESUME', str(tmp_path/'resume'))
+    study = accuracy_cost.ChengCost
+    assert study.borrowed == {'dp0.004': (accuracy_cost.VALIDATION_RECORD,
+                                          accuracy_cost.VALIDATION_RUN)}
+    monkeypatch.setattr(study, 'borrowed', dict(
+        (name, (str(tmp_path/'none.json'), str(tmp_path/'no_run')))
+        for name in study.borrowed))
+
+
+def test_cost_study_tracer_rows(tmp_path, no_parked_cases):
     """theta_bulk's tracers are rows of their own (the DO at their theta,
     the run's cost), labelled with their theta and the case they ride."""
     study = accuracy_cost.ChengCost
@@ -388,20 +406,30 @@ def test_cost_study_tracer_rows(tmp_path):
         assert theta in [float(t) for t in
                          study.levers[of]['tracer_thetas'].split(',')], name
 
+    class Without(study):
+        levers = dict((k, v) for k, v in study.levers.items()
+                      if k != 'theta_bulk')
+    with pytest.raises(ValueError, match="'theta_bulk@0.6691' rides case "
+                       "'theta_bulk', which Without neither records"):
+        Without(str(tmp_path/'w'), str(tmp_path/'x')).rows()
 
-def test_cost_study_takes_dp0004_from_the_validation_run(tmp_path):
-    """The paper's resolution is run once, by tests/test_validation.py:
-    the study's dp0.004 case is that run's tracer at the study's theta,
-    the same flow as the command the study would run (the tracers leave
-    the flow unchanged to the bit, tests/test_tracers.py)."""
+
+def test_cost_study_takes_dp0004_from_the_validation_run(
+        tmp_path, no_parked_cases):
+    """The paper's resolution is run once, by tests/test_validation.py,
+    with the study's options and theta (and DO tracers, which leave the
+    flow unchanged to the bit, tests/test_tracers.py): its record is the
+    study's dp0.004 row; until it exists, the run's folder says how far
+    the run got."""
     sys.path.insert(0, HERE)
     import test_validation
     from sphreaer_pysph import ReaerationScheme
     study = accuracy_cost.ChengCost
-    path, theta = study.borrowed['dp0.004']
-    assert os.path.samefile(os.path.dirname(path),
-                            os.path.dirname(test_validation.RECORD))
-    assert os.path.basename(path) == os.path.basename(test_validation.RECORD)
+    # the fixture's stand-ins for the repository's real places
+    record, folder = study.borrowed['dp0.004']
+    assert accuracy_cost.VALIDATION_RECORD == test_validation.RECORD
+    assert accuracy_cost.VALIDATION_RUN == os.path.join(
+        test_validation.ROOT, 'validation_runs', 'cheng_dp004')
     problem = study(str(tmp_path/'a'), str(tmp_path/'b'))
     assert 'dp0.004' not in [c.name for c in problem.cases]
 
@@ -411,36 +439,55 @@ def test_cost_study_takes_dp0004_from_the_validation_run(tmp_path):
         str(tmp_path/'c'), str(tmp_path/'d')).cases)['dp0.004'])
     theirs = _options('sphreaer run ' + ' '.join(
         test_validation.VALIDATION_ARGS))
-    assert float(ours.pop('--theta')) == theta
-    assert theta in [float(t) for t in
-                     theirs.pop('--tracer-thetas').split(',')]
+    assert [float(t) for t in theirs.pop('--tracer-thetas').split(',')] \
+        == [0.2, 0.5431]
     # the study spells out the scene's default walls
     assert ours.pop('--wall-pressure') == 'dynamic' == \
         ReaerationScheme([], [], [], dim=2, dp=0.01).wall_pressure
     assert ours == theirs
-    # not run yet: a row that says so, not another case's numbers
+    # not run yet: the run's folder, not another case's numbers
     rows = dict((r['name'], r) for r in problem.rows())
-    if not os.path.exists(path):
-        assert rows['dp0.004']['failed']
-        assert not rows['dp0.004']['started']
+    assert rows['dp0.004']['failed'] and not rows['dp0.004']['started']
+    assert rows['dp0.004']['params']['run_by'] == 'pytest -m validation'
+    os.makedirs(folder)
+    with open(os.path.join(folder, 'flow_budget.json'), 'w') as f:
+        json.dump(dict(history=[dict(t=0.0, step=0),
+                                dict(t=0.1, step=51000)]), f)
+    under_way = dict((r['name'], r) for r in problem.rows())['dp0.004']
+    assert under_way['started'] and under_way['reached'] == (0.1, 51000)
+    # its record once written: its own DO (theta 0.6691), not a tracer's
+    _, case = _with_tracers(tmp_path)
+    shutil.copy(case.input_path('results.json'), record)
+    done = dict((r['name'], r) for r in problem.rows())['dp0.004']
+    with open(record) as f:
+        rec = json.load(f)
+    assert not done['failed']
+    assert done['mean_error'] == rec['table4']['mean_abs'] != 0.12
     # the study's other problems run their own cases
     for other in (accuracy_cost.Smoke, accuracy_cost.ChengLeverCost):
         assert other.borrowed == {} and other.tracer_rows == {}
+        assert other.borrowed is not other.tracer_rows
     assert 'dp0.004' in [c.name for c in accuracy_cost.ChengLeverCost(
         str(tmp_path/'e'), str(tmp_path/'f')).cases]
 
 
-def test_parked_case_row_says_how_far_it_got(tmp_path, monkeypatch):
-    """A case parked in docs/validation/resume/ with no folder on this
-    machine reads its progress from the parked flow_budget.json."""
+def test_parked_case_row_says_where_it_resumes(tmp_path, monkeypatch):
+    """A case parked in docs/validation/resume/ (<problem>_<case>) with no
+    folder on this machine reads its progress from the parked files: the
+    step of its last output, where it resumes (its budget history may run
+    past it). Another problem's case of the same name is not it."""
     parked = tmp_path/'resume'/'accuracy_cost_dp0.006'
     parked.mkdir(parents=True)
     (parked/'flow_budget.json').write_text(json.dumps(dict(history=[
-        dict(t=0.0, step=0), dict(t=0.6, step=196904)])))
+        dict(t=0.0, step=0), dict(t=0.6, step=196904),
+        dict(t=0.601, step=197000)])))
+    for name in ('cheng_spillway_00000.hdf5', 'cheng_spillway_196904.hdf5'):
+        (parked/name).write_text('')
     monkeypatch.setattr(accuracy_cost, 'RESUME', str(tmp_path/'resume'))
-    r = accuracy_cost.row(_Case(str(tmp_path/'sim'/'dp0.006'), 'dp0.006',
-                                {}))
+    sim = tmp_path/'sim'
+    r = accuracy_cost.row(_Case(str(sim/'accuracy_cost'/'dp0.006'),
+                                'dp0.006', {}))
     assert r['failed'] and r['started'] and r['reached'] == (0.6, 196904)
-    r = accuracy_cost.row(_Case(str(tmp_path/'sim'/'alpha0.01'),
-                                'alpha0.01', {}))
-    assert not r['started']
+    for folder in (sim/'accuracy_cost_levers'/'dp0.006',
+                   sim/'accuracy_cost'/'alpha0.01'):
+        assert not accuracy_cost.row(_Case(str(folder), 'x', {}))['started']
