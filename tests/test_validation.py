@@ -3,9 +3,10 @@
 
 Opt-in (``pytest -m validation``): at the scene's default reading of
 Table 2's q (0.168 m^2/s, docs/scenes.md), 35,901 particles at dp =
-0.004, estimated at 6-7 hours of this project's 2-core machine per second
-of flow (item 12's dp = 0.008 run scaled by its 3.6 times the particles
-and twice the steps; not measured), so about a day for the 3 s it runs.
+0.004, 6.9 hours of this project's 2-core machine per second of flow
+(measured in stop 38 over its first 1,000 steps, 50 ms per step on two
+threads, 493,000 steps per second of flow: docs/performance.md), so
+about 20 hours for the 3 s it runs.
 The run goes to ``$SPHREAER_VALIDATION_DIR`` (default
 ``validation_runs/`` in the checkout) with ``--continue``, so an
 interrupted run resumes where its last output left it. Whatever it
