@@ -164,11 +164,9 @@ class ChengScene(SpillwayScene):
         import matplotlib
         matplotlib.use('Agg')
         from matplotlib import pyplot as plt
-        pts = results['points']
-        n = [p['number'] for p in pts]
-        do = [np.nan if p['do'] is None else p['do'] for p in pts]
         fig, ax = plt.subplots(figsize=(6, 4))
-        ax.plot(n, do, 'o-', label='sphreaer_pysph')
+        for label, n, do, style in do_profiles(results, self.scheme.theta):
+            ax.plot(n, do, style, label=label)
         ax.plot(range(2, 8), probes.TABLE4_EXPERIMENT, 's',
                 label='experiment (Table 4)')
         ax.plot(range(2, 8), probes.TABLE4_PAPER_SPH, '^',
@@ -186,6 +184,22 @@ class ChengScene(SpillwayScene):
         fig.tight_layout()
         fig.savefig(os.path.join(self.output_dir, 'do_profile.png'), dpi=120)
         plt.close(fig)
+
+
+def do_profiles(results, theta):
+    """The simulated DO along the chute for do_profile.png: (label, point
+    numbers, DO in mg/L with NaN where dry, matplotlib style) for the
+    run's own DO and for each DO tracer's (``--tracer-thetas``: the same
+    flow at another theta, dashed)."""
+    def series(points):
+        return ([p['number'] for p in points],
+                [np.nan if p['do'] is None else p['do'] for p in points])
+    out = [(r'sphreaer_pysph, $\theta$ = %.4g' % theta,) +
+           series(results['points']) + ('o-',)]
+    for tracer in results.get('tracers', []):
+        out.append((r'same flow, $\theta$ = %.4g (tracer)' % tracer['theta'],)
+                   + series(tracer['points']) + ('.--',))
+    return out
 
 
 def summary(results):

@@ -268,6 +268,32 @@ def test_summary_prints_each_tracers_readings():
     assert not any('0.5431' in line for line in lines)
 
 
+def test_do_profile_plot_draws_each_tracer(tmp_path):
+    """do_profile.png has the run's DO and each tracer's, labelled with
+    its theta, the dry points as gaps."""
+    import types
+    from sphreaer_pysph.examples.cheng_spillway import ChengScene, \
+        do_profiles
+    points = [dict(number=k, do=1.0 + k) for k in range(1, 8)]
+    low = [dict(p, do=1.29 + 0.01*p['number']) for p in points]
+    low[3]['do'] = None
+    results = dict(points=points, averaging=dict(t_from=2.6, t_to=3.0),
+                   tracers=[dict(theta=0.2, points=low)])
+    series = do_profiles(results, 0.6691)
+    assert [s[0] for s in series] == [
+        r'sphreaer_pysph, $\theta$ = 0.6691',
+        r'same flow, $\theta$ = 0.2 (tracer)']
+    assert series[0][1] == list(range(1, 8)) and series[0][2][1] == 3.0
+    assert series[1][2][0] == pytest.approx(1.30)
+    assert np.isnan(series[1][2][3])
+    assert len(do_profiles(dict(points=points), 0.2)) == 1
+    scene = types.SimpleNamespace(output_dir=str(tmp_path), dp=0.008,
+                                  q=0.168, Cu=1.29,
+                                  scheme=types.SimpleNamespace(theta=0.6691))
+    ChengScene.case_plots(scene, results)
+    assert (tmp_path/'do_profile.png').stat().st_size > 0
+
+
 def test_continued_run_carries_its_tracers_on(tracer_runs, tmp_path):
     """A run with tracers stopped and continued (--continue, from an output
     file: their columns and rates are in it) ends with the uninterrupted
