@@ -434,9 +434,8 @@ def at_tracer(res, theta, path):
         if abs(tracer['theta'] - theta) <= 1e-12*abs(theta):
             # none of the run's own DO readings stays, where the tracer
             # lacks one
-            drop = set(DO_READINGS) | set(tracer)
             out = dict((key, value) for key, value in res.items()
-                       if key not in drop)
+                       if key not in DO_READINGS)
             out.update((key, value) for key, value in tracer.items()
                        if key != 'theta')
             return out
