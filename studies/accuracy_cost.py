@@ -134,7 +134,10 @@ class ChengCost(Problem):
             ROOT, 'docs', 'validation', 'cheng_dp008_cfl03_shift2_3s.json'),
         # run by the study's command in stops 26-34 (parked between them)
         'dry_start': os.path.join(
-            ROOT, 'docs', 'validation', 'cheng_dp008_dry_start_3s.json')}
+            ROOT, 'docs', 'validation', 'cheng_dp008_dry_start_3s.json'),
+        # run by the study's command in stops 35-40 (parked between them)
+        'dp0.00799': os.path.join(
+            ROOT, 'docs', 'validation', 'cheng_dp00799_3s.json')}
     #: the baseline's own options (the levers change them)
     baseline = dict(dp=0.008, warm_start_film='viscous',
                     wall_pressure='dynamic')

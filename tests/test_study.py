@@ -422,6 +422,23 @@ def no_parked_cases(tmp_path, monkeypatch):
         for name in study.borrowed))
 
 
+def test_spread_of_the_committed_pair(tmp_path, no_parked_cases):
+    """The spread line of the study's table from the committed records of
+    SPREAD_CASES (docs/accuracy_cost.md, read in stop 40): point 7 within
+    0.2 mg/L of the baseline's, so 'not spread', and every point 2-7
+    within 0.15 mg/L, as docs/validation.md and README say."""
+    study = accuracy_cost.ChengCost
+    assert set(accuracy_cost.SPREAD_CASES) <= set(study.recorded)
+    rows = study(str(tmp_path/'a'), str(tmp_path/'b')).rows()
+    line = accuracy_cost.spread_line(rows)
+    assert line is not None and line.endswith('reading: not spread.')
+    by_name = dict((r['name'], r) for r in rows)
+    perturbed, base = [by_name[n]['do'] for n in accuracy_cost.SPREAD_CASES]
+    diff, reading = accuracy_cost.spread_reading(perturbed, base)
+    assert reading == 'not spread'
+    assert max(abs(d) for d in diff) <= 0.15
+
+
 def test_cost_study_tracer_rows(tmp_path, no_parked_cases):
     """theta_bulk's tracers are rows of their own (the DO at their theta,
     the run's cost), labelled with their theta and the case they ride."""
