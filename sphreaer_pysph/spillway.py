@@ -815,12 +815,22 @@ class SpillwayScene(Search2D, Application):
                  downstream_length=self.geometry.downstream_length,
                  x_in=self.geometry.x_start, x_out=self.x_out,
                  outlet_length=self.outlet_length,
-                 outlet_run_out=self.outlet_run_out, openmp=bool(
-                     getattr(self.options, 'with_openmp', False)),
+                 outlet_run_out=self.outlet_run_out,
+                 openmp=self._uses_openmp(),
                  neighbour_search=('linked_list_2d'
                                    if search_2d_wanted(self.options, 2)
                                    else self.options.nnps))
         return p
+
+    def _uses_openmp(self):
+        """Whether the run asked for OpenMP: compyle's ``--openmp`` (dest
+        ``openmp``) unless PySPH's ``--no-openmp`` (dest ``with_openmp``,
+        None when not given) overrides it. Until stop 40 results.json read
+        ``with_openmp`` alone and said False for every run; the records'
+        commands say which ran with ``--openmp``."""
+        if getattr(self.options, 'with_openmp', None) is not None:
+            return bool(self.options.with_openmp)
+        return bool(getattr(self.options, 'openmp', False))
 
     # -- post-processing ----------------------------------------------------
     def post_process(self, info_fname):

@@ -122,6 +122,15 @@ def test_reading_of_table2_q_sets_the_defaults(args, q, tank, band):
     assert p['reading'] == ('printed' if 'printed' in args else 'hc')
 
 
+@pytest.mark.parametrize('args, openmp', [
+    ([], False), (['--openmp'], True), (['--openmp', '--no-openmp'], False),
+    (['--no-openmp'], False)])
+def test_parameters_say_whether_the_run_uses_openmp(args, openmp):
+    """results.json's ``openmp`` follows --openmp (compyle's option) and
+    PySPH's --no-openmp over it (until stop 40 it was always False)."""
+    assert _cheng(['--dp', '0.008'] + args).parameters()['openmp'] is openmp
+
+
 @pytest.mark.parametrize('reading, q', [('hc', 0.168),
                                         ('printed', 0.0168)])
 @pytest.mark.parametrize('dp', [0.004, 0.006, 0.008])

@@ -264,12 +264,22 @@ def _options(command):
     return out
 
 
+def _theta_bulk_unrecorded():
+    """ChengCost as before theta_bulk's record was committed (stop 40):
+    the case is run, and its row read from its folder."""
+    class Unrecorded(accuracy_cost.ChengCost):
+        recorded = dict((k, v) for k, v in
+                        accuracy_cost.ChengCost.recorded.items()
+                        if k != 'theta_bulk')
+    return Unrecorded
+
+
 def test_theta_bulk_case_has_one_theta(tmp_path):
     """The theta_bulk case runs the baseline's options with its own theta
     (fitted on dry_start's flux-weighted r'' by probes.fit_theta), and no
     other case's command changes."""
     from sphreaer_pysph import probes
-    study = accuracy_cost.ChengCost
+    study = _theta_bulk_unrecorded()
     problem = study(str(tmp_path/'sim'), str(tmp_path/'out'))
     cases = dict((c.name, c) for c in problem.cases)
     command = cases['theta_bulk'].command
@@ -442,7 +452,7 @@ def test_spread_of_the_committed_pair(tmp_path, no_parked_cases):
 def test_cost_study_tracer_rows(tmp_path, no_parked_cases):
     """theta_bulk's tracers are rows of their own (the DO at their theta,
     the run's cost), labelled with their theta and the case they ride."""
-    study = accuracy_cost.ChengCost
+    study = _theta_bulk_unrecorded()
     sim = tmp_path/'sim'
     problem = study(str(sim), str(tmp_path/'out'))
     folder = os.path.dirname(dict((c.name, c) for c in problem.cases)[
@@ -468,6 +478,15 @@ def test_cost_study_tracer_rows(tmp_path, no_parked_cases):
     with pytest.raises(ValueError, match="'theta_bulk@0.6691' rides case "
                        "'theta_bulk', which Without neither records"):
         Without(str(tmp_path/'w'), str(tmp_path/'x')).rows()
+    # and the committed record's tracers are its rows
+    rows = dict((r['name'], r) for r in accuracy_cost.ChengCost(
+        str(tmp_path/'r'), str(tmp_path/'s')).rows())
+    with open(accuracy_cost.ChengCost.recorded['theta_bulk']) as f:
+        rec = json.load(f)
+    for name, (of, theta) in study.tracer_rows.items():
+        (tracer,) = [t for t in rec['tracers'] if t['theta'] == theta]
+        assert rows[name]['mean_error'] == tracer['table4']['mean_abs']
+        assert rows[name]['steps'] == rec['steps']
 
 
 def test_cost_study_takes_dp0004_from_the_validation_run(

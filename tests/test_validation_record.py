@@ -652,3 +652,63 @@ def test_chanson_viscous_film_continued_record_reaches_q(name):
     rec = _chanson_viscous_continued(name)
     assert abs(rec['discharge']['crest_error']) <= 0.05
     assert abs(rec['discharge']['outflow_error']) <= 0.05
+
+
+#: The study's theta_bulk case (pre-registered in stop 36, amended in
+#: stops 37 and 40 before any reading; docs/accuracy_cost.md): theta
+#: fitted on dry_start's flux-weighted r'' and run on the baseline's flow,
+#: with the DO at the baseline's theta and at the paper's 0.2 as tracers.
+THETA_BULK = os.path.join(HERE, '..', 'docs', 'validation',
+                          'cheng_dp008_theta_bulk_3s.json')
+BASELINE_3S = os.path.join(HERE, '..', 'docs', 'validation',
+                           'cheng_dp008_q0168_viscous_film_dynamic_walls_3s'
+                           '.json')
+DRY_START = os.path.join(HERE, '..', 'docs', 'validation',
+                         'cheng_dp008_dry_start_3s.json')
+
+
+def _tracer(rec, theta):
+    (tracer,) = [t for t in rec['tracers'] if t['theta'] == theta]
+    return tracer
+
+
+def test_theta_bulk_runs_the_theta_fitted_on_dry_start():
+    """Its theta is probes.fit_theta on dry_start's flux-weighted r''
+    (4 significant digits), its tracers the baseline's theta and 0.2."""
+    rec, dry = _committed(THETA_BULK), _committed(DRY_START)
+    fit = probes.fit_theta(dry['parameters']['theta'],
+                           dry['bulk']['r_double_prime'])
+    assert rec['parameters']['theta'] == float('%.4g' % fit)
+    assert [t['theta'] for t in rec['tracers']] == [0.6691, 0.2]
+
+
+def test_theta_bulk_flow_is_the_baselines():
+    """The pre-registered check of the DO's passivity over a whole run: at
+    another theta the flow is the baseline's to the bit, so the run ends at
+    the baseline's step with its discharges and water budget; and the
+    tracer at the baseline's theta is the baseline's DO again."""
+    rec, base = _committed(THETA_BULK), _committed(BASELINE_3S)
+    assert rec['steps'] == base['steps']
+    assert rec['particle_steps'] == base['particle_steps']
+    for key in ('crest', 'outflow'):
+        assert rec['discharge'][key] == pytest.approx(
+            base['discharge'][key], rel=1e-12), key
+    for key in ('mass_in', 'mass_out', 'stored_change'):
+        assert rec['budgets']['water'][key] == pytest.approx(
+            base['budgets']['water'][key], rel=1e-12), key
+    same = _tracer(rec, base['parameters']['theta'])
+    for ours, theirs in zip(same['points'], base['points']):
+        assert ours['do'] == pytest.approx(theirs['do'], rel=1e-9)
+    assert same['r_double_prime'] == pytest.approx(base['r_double_prime'],
+                                                   rel=1e-9)
+
+
+def test_theta_bulk_meets_issue4_bounds_flux_weighted():
+    """The pre-registered reading: issue 4's bounds on the flux-weighted DO
+    of theta_bulk's own theta (points 2-6 and r'' predictions, theta
+    fitted on another flow's r''; at dp = 0.008, not the paper's 0.004):
+    mean |error| at most 8.8 %, every point within 15 %, r'' within 6 %."""
+    bulk = _committed(THETA_BULK)['bulk']
+    assert bulk['table4']['mean_abs'] <= 0.088
+    assert bulk['table4']['worst_abs'] <= 0.15
+    assert abs(bulk['r_double_prime_error']) <= 0.06
