@@ -159,7 +159,7 @@ class ChengCost(Problem):
         'shift2': dict(air_shifting=2.0),
         'cfl0.3_shift2': dict(cfl=0.3, air_shifting=2.0),
         # not a lever: the baseline from a start perturbed within its own
-        # discretization (dp 0.1 % smaller: other particles, the same
+        # discretization (dp 0.125 % smaller: other particles, the same
         # flow); its distance from the baseline is the run-to-run spread
         # that every row is read against (docs/accuracy_cost.md, stop 35)
         'dp0.00799': dict(dp=0.00799),

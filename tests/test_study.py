@@ -436,7 +436,7 @@ def test_spread_of_the_committed_pair(tmp_path, no_parked_cases):
     """The spread line of the study's table from the committed records of
     SPREAD_CASES (docs/accuracy_cost.md, read in stop 40): point 7 within
     0.2 mg/L of the baseline's, so 'not spread', and every point 2-7
-    within 0.15 mg/L, as docs/validation.md and README say."""
+    within 0.07 mg/L, as docs/validation.md and README say."""
     study = accuracy_cost.ChengCost
     assert set(accuracy_cost.SPREAD_CASES) <= set(study.recorded)
     rows = study(str(tmp_path/'a'), str(tmp_path/'b')).rows()
@@ -446,7 +446,7 @@ def test_spread_of_the_committed_pair(tmp_path, no_parked_cases):
     perturbed, base = [by_name[n]['do'] for n in accuracy_cost.SPREAD_CASES]
     diff, reading = accuracy_cost.spread_reading(perturbed, base)
     assert reading == 'not spread'
-    assert max(abs(d) for d in diff) <= 0.15
+    assert max(abs(d) for d in diff) <= 0.07
 
 
 def test_cost_study_tracer_rows(tmp_path, no_parked_cases):

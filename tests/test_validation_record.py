@@ -688,19 +688,18 @@ def test_theta_bulk_flow_is_the_baselines():
     the baseline's step with its discharges and water budget; and the
     tracer at the baseline's theta is the baseline's DO again."""
     rec, base = _committed(THETA_BULK), _committed(BASELINE_3S)
-    assert rec['steps'] == base['steps']
-    assert rec['particle_steps'] == base['particle_steps']
-    for key in ('crest', 'outflow'):
-        assert rec['discharge'][key] == pytest.approx(
-            base['discharge'][key], rel=1e-12), key
-    for key in ('mass_in', 'mass_out', 'stored_change'):
-        assert rec['budgets']['water'][key] == pytest.approx(
-            base['budgets']['water'][key], rel=1e-12), key
+    for key in ('steps', 'particle_steps', 'particles_final'):
+        assert rec[key] == base[key], key
+    for key in base['discharge']:
+        assert rec['discharge'][key] == base['discharge'][key], key
+    for phase in ('water', 'air'):
+        assert rec['budgets'][phase] == base['budgets'][phase], phase
     same = _tracer(rec, base['parameters']['theta'])
-    for ours, theirs in zip(same['points'], base['points']):
-        assert ours['do'] == pytest.approx(theirs['do'], rel=1e-9)
-    assert same['r_double_prime'] == pytest.approx(base['r_double_prime'],
-                                                   rel=1e-9)
+    assert len(same['points']) == len(base['points']) == 7
+    assert [p['do'] for p in same['points']] == \
+        [p['do'] for p in base['points']]
+    for key in ('r_double_prime', 'E', 'E20', 'table4'):
+        assert same[key] == base[key], key
 
 
 def test_theta_bulk_meets_issue4_bounds_flux_weighted():
