@@ -14,6 +14,7 @@ RECORD = os.path.join(HERE, '..', 'docs', 'validation',
 pytest.importorskip('automan')
 sys.path.insert(0, os.path.join(HERE, '..', 'studies'))
 import accuracy_cost  # noqa: E402
+from sphreaer_pysph import probes  # noqa: E402
 from sphreaer_pysph.guard import BLOW_UP_FILE  # noqa: E402
 
 
@@ -278,7 +279,6 @@ def test_theta_bulk_case_has_one_theta(tmp_path):
     """The theta_bulk case runs the baseline's options with its own theta
     (fitted on dry_start's flux-weighted r'' by probes.fit_theta), and no
     other case's command changes."""
-    from sphreaer_pysph import probes
     study = _theta_bulk_unrecorded()
     problem = study(str(tmp_path/'sim'), str(tmp_path/'out'))
     cases = dict((c.name, c) for c in problem.cases)
@@ -481,10 +481,9 @@ def test_cost_study_tracer_rows(tmp_path, no_parked_cases):
     # and the committed record's tracers are its rows
     rows = dict((r['name'], r) for r in accuracy_cost.ChengCost(
         str(tmp_path/'r'), str(tmp_path/'s')).rows())
-    with open(accuracy_cost.ChengCost.recorded['theta_bulk']) as f:
-        rec = json.load(f)
+    rec = _recorded('theta_bulk')
     for name, (of, theta) in study.tracer_rows.items():
-        (tracer,) = [t for t in rec['tracers'] if t['theta'] == theta]
+        tracer = accuracy_cost.at_tracer(rec, theta, of)
         assert rows[name]['mean_error'] == tracer['table4']['mean_abs']
         assert rows[name]['steps'] == rec['steps']
 
@@ -566,3 +565,54 @@ def test_parked_case_row_says_where_it_resumes(tmp_path, monkeypatch):
     for folder in (sim/'accuracy_cost_levers'/'dp0.006',
                    sim/'accuracy_cost'/'alpha0.01'):
         assert not accuracy_cost.row(_Case(str(folder), 'x', {}))['started']
+
+
+#: The study's theta_bulk case (pre-registered in stop 36, amended in
+#: stops 37 and 40 before any reading; docs/accuracy_cost.md): theta
+#: fitted on dry_start's flux-weighted r'' and run on the baseline's flow,
+#: with the DO at the baseline's theta and at the paper's 0.2 as tracers.
+def _recorded(name):
+    with open(accuracy_cost.ChengCost.recorded[name]) as f:
+        return json.load(f)
+
+
+def test_theta_bulk_runs_the_theta_fitted_on_dry_start():
+    """Its theta is probes.fit_theta on dry_start's flux-weighted r''
+    (4 significant digits), its tracers the baseline's theta and 0.2."""
+    rec, dry = _recorded('theta_bulk'), _recorded('dry_start')
+    fit = probes.fit_theta(dry['parameters']['theta'],
+                           dry['bulk']['r_double_prime'])
+    assert rec['parameters']['theta'] == float('%.4g' % fit)
+    assert [t['theta'] for t in rec['tracers']] == [0.6691, 0.2]
+
+
+def test_theta_bulk_flow_is_the_baselines():
+    """The pre-registered check of the DO's passivity over a whole run: at
+    another theta the flow is the baseline's to the bit, so the run ends at
+    the baseline's step with its discharges and water budget; and the
+    tracer at the baseline's theta is the baseline's DO again."""
+    rec, base = _recorded('theta_bulk'), _recorded('dp0.008')
+    for key in ('steps', 'particle_steps', 'particles_final'):
+        assert rec[key] == base[key], key
+    for key in base['discharge']:
+        assert rec['discharge'][key] == base['discharge'][key], key
+    for phase in ('water', 'air'):
+        assert rec['budgets'][phase] == base['budgets'][phase], phase
+    same = accuracy_cost.at_tracer(
+        rec, base['parameters']['theta'], 'theta_bulk')
+    assert len(same['points']) == len(base['points']) == 7
+    assert [p['do'] for p in same['points']] == \
+        [p['do'] for p in base['points']]
+    for key in ('r_double_prime', 'E', 'E20', 'table4'):
+        assert same[key] == base[key], key
+
+
+def test_theta_bulk_meets_issue4_bounds_flux_weighted():
+    """The pre-registered reading: issue 4's bounds on the flux-weighted DO
+    of theta_bulk's own theta (points 2-6 and r'' predictions, theta
+    fitted on another flow's r''; at dp = 0.008, not the paper's 0.004):
+    mean |error| at most 8.8 %, every point within 15 %, r'' within 6 %."""
+    bulk = _recorded('theta_bulk')['bulk']
+    assert bulk['table4']['mean_abs'] <= 0.088
+    assert bulk['table4']['worst_abs'] <= 0.15
+    assert abs(bulk['r_double_prime_error']) <= 0.06
