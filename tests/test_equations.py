@@ -553,6 +553,48 @@ def test_wall_pressure_from_fluid(state):
     assert np.all(p[below] > mean_p[below])
 
 
+def test_wall_from_fluid_clamps_extreme_tension(state):
+    """Under a tension beyond B (p < p_b - B: far beyond any flow here, but
+    reachable in a blow-up) the inverted eq. (10) has a negative base:
+    WallPressureFromFluid and WallDensityRelaxation clamp its ratio at 0.1
+    (a finite density and sound speed, never a NaN) and keep the
+    extrapolated pressure itself; walls whose neighbours are not under
+    such a tension are untouched by the clamp."""
+    gx, gy, tau = 0.3, -9.8, 2e-3
+    st = {n: {k: v.copy() for k, v in d.items()} for n, d in state.items()}
+    torn = st['water']['x'] < 0.03       # the water next to the left wall
+    st['water']['p'][torn] = P_B - 3.0*B
+    arrays = make_arrays(st)
+    wall = arrays['wall']
+    for prop in ('wij', 'p_fluid'):
+        wall.add_property(prop)
+    rho_w = get(wall, 'rho').copy()
+    wall.arho[:] = 0.0
+    # two groups, as the scheme never builds both (they share wij)
+    evaluate(arrays, [Group(equations=[
+        WallDensityRelaxation('wall', list(FLUIDS), rho0=RHO_W, B=B,
+                              gamma=GAMMA_W, p_b=P_B, tau=tau, gx=gx, gy=gy)],
+        real=False), Group(equations=[
+        WallPressureFromFluid('wall', list(FLUIDS), rho0=RHO_W, B=B,
+                              gamma=GAMMA_W, p_b=P_B, gx=gx, gy=gy)],
+        real=False)])
+    _, p, _, wsum = ref_wall_from_fluid(st, gx, gy)
+    ratio = np.maximum((p - P_B)/B + 1.0, 0.1)
+    clamped = ratio == 0.1
+    assert clamped.any() and (~clamped & (wsum > 0)).any()
+    rho = RHO_W*ratio**(1.0/GAMMA_W)
+    c = np.sqrt(GAMMA_W*B/RHO_W)*ratio**(0.5*(GAMMA_W - 1.0)/GAMMA_W)
+    for prop in ('p', 'rho', 'cs', 'arho'):
+        assert np.all(np.isfinite(get(wall, prop))), prop
+    assert_close(get(wall, 'p'), p, 'wall p (not clamped)')
+    assert_close(get(wall, 'rho'), rho, 'wall rho')
+    assert_close(get(wall, 'cs'), c, 'wall cs')
+    # the relaxation read the walls' density before WallPressureFromFluid
+    # replaced it
+    assert_close(get(wall, 'arho'), np.where(wsum > 0, (rho - rho_w)/tau,
+                                             0.0), 'wall arho')
+
+
 def test_wall_density_relaxation(state):
     """WallDensityRelaxation: arho += (rho_f - rho_w)/tau, with rho_f the
     density of eq. (10) at the pressure extrapolated from the fluids (the
