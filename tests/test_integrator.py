@@ -186,7 +186,12 @@ def test_fluid_do_step_is_fluid_step_and_carries_c(tmp_path):
     assert np.max(np.abs(plain - C)) > 1e-6
 
 
-def test_adaptive_time_step_is_eq_21_to_23(tmp_path):
+@pytest.mark.parametrize('options, limit', [
+    ([], 'cfl'),
+    # a diffusivity 2.5e9 times the molecular one: eq. (22)'s diffusive
+    # velocity 8 D/h then sets the step, so that the branch is seen too
+    (['--D-mol', '5.0'], 'visc')], ids=['air_sound_speed', 'diffusion'])
+def test_adaptive_time_step_is_eq_21_to_23(tmp_path, options, limit):
     """The step the solver takes is eqs. (21)-(23) with C_CFL = 0.2 applied
     to the criteria the equations store (tests/test_equations.py checks
     those against NumPy): dt = 0.2 min(h_min/max(c_i + max_j |mu_ij|),
@@ -207,8 +212,9 @@ def test_adaptive_time_step_is_eq_21_to_23(tmp_path):
             self.seen.append((solver.count, solver.dt, h, big))
 
     app = Watched(fname='db')
+    Watched.seen = []
     app.run(['-d', str(tmp_path), '-q', '--dp', '0.01', '--oxygen',
-             '--max-steps', '30', '--pfreq', '1000'])
+             '--max-steps', '30', '--pfreq', '1000'] + options)
     assert app.scheme.cfl == 0.2
     kinds = set()
     # the first step takes the scheme's starting dt (eq. 22 at rest)
@@ -220,5 +226,6 @@ def test_adaptive_time_step_is_eq_21_to_23(tmp_path):
         assert dt == pytest.approx(0.2*min(candidates.values()),
                                    rel=1e-12), count
     assert len(Watched.seen) == 30
-    # the two-phase flow: the air's sound speed sets the step
-    assert kinds == {'cfl'}, kinds
+    # the two-phase flow: the air's sound speed sets the step, unless the
+    # diffusion is made faster (the force criterion is not seen here)
+    assert kinds == {limit}, kinds
