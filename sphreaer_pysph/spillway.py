@@ -811,6 +811,9 @@ class SpillwayScene(Search2D, Application):
                  tank_depth=self.options.tank_depth,
                  inflow_depth=self.inflow_depth, Cu=self.Cu,
                  inflow_velocity=self.inflow_velocity,
+                 air_inflow_speed=(self.inflow_velocity
+                                   if self.options.air_inflow_speed is None
+                                   else self.options.air_inflow_speed),
                  output_interval=self.options.output_interval,
                  downstream_length=self.geometry.downstream_length,
                  x_in=self.geometry.x_start, x_out=self.x_out,
@@ -963,7 +966,7 @@ class SpillwayScene(Search2D, Application):
 
     def _budgets(self, arrays):
         """Water mass (kg/m) and DO content (mg/m): in, out, stored
-        change and the closure in - out - stored change, at the last
+        change and the closure in - out - back - stored change, at the last
         budget record (the last output when the run finished)."""
         saved = self._budget_file()
         h = saved.get('history', [])

@@ -131,6 +131,19 @@ def test_parameters_say_whether_the_run_uses_openmp(args, openmp):
     assert _cheng(['--dp', '0.008'] + args).parameters()['openmp'] is openmp
 
 
+def test_parameters_carry_the_air_inflow_speed():
+    """results.json's ``air_inflow_speed`` is the air buffer's speed: the
+    water's q/depth by default, --air-inflow-speed when given (until stop
+    41 it was not recorded)."""
+    for args, built in (([], None), (['--air-inflow-speed', '0.3'], 0.3)):
+        app = _cheng(['--dp', '0.008'] + args)
+        air_inlet = [pa for pa in app.create_particles()
+                     if pa.name == 'air_inlet'][0]
+        speed = app.parameters()['air_inflow_speed']
+        assert np.all(air_inlet.u == speed)
+        assert speed == (app.inflow_velocity if built is None else built)
+
+
 @pytest.mark.parametrize('reading, q', [('hc', 0.168),
                                         ('printed', 0.0168)])
 @pytest.mark.parametrize('dp', [0.004, 0.006, 0.008])
