@@ -33,7 +33,8 @@ from sphreaer_pysph.momentum import (
     PressureGradientTwoPhase, ShiftedContinuity, XSPHCorrection,
 )
 from sphreaer_pysph.oxygen import (
-    DOAdvection, DODiffusion, FluidNeighbourCount, InterfacialSource,
+    DOAdvection, DODiffusion, DOTracers, FluidNeighbourCount,
+    InterfacialSource,
 )
 from sphreaer_pysph.scheme import (
     DO_PROPS, FLUID_WALL_PROPS, HYDRO_PROPS, SHIFT_PROPS, WALL_PROPS,
@@ -1039,6 +1040,50 @@ def test_neighbour_count_and_interfacial_source(state):
     # dt_visc: both branches of the max occur
     assert np.any(hKAt[active] > dt_visc0[active])
     assert np.any(hKAt[active] < dt_visc0[active])
+
+
+def test_do_tracers(state):
+    """DOTracers against NumPy: each tracer's column of aC_t is eq. (16)'s
+    exchange part, eq. (15) and eqs. (17)-(20) at the tracer's theta, all
+    on that column's own C (tests/test_tracers.py checks the class against
+    the DO equations to the bit; here every column has a C and a theta of
+    its own, and sigma_t != 1, so that a mixed column or a lost factor
+    shows). It reads the counts of FluidNeighbourCount (N_all) and
+    InterfacialSource (N_a), as in the scheme; the tracers leave C alone."""
+    thetas = [0.6691, 0.2, 0.0]
+    n = len(thetas)
+    dp, Cs, sigma_t, alpha, nu_w = DP, 10.48, 1.3, 0.1, 1.0e-6
+    D_mol, nu_t_coeff = 2.0e-9, 0.0125
+    arrays = make_arrays(state)
+    w = arrays['water']
+    nw = len(state['water']['x'])
+    rng = np.random.RandomState(11)
+    C_t = rng.uniform(0.5, 9.5, (nw, n))
+    w.add_property('C_t', stride=n)
+    w.add_property('aC_t', stride=n)
+    w.add_constant('theta_t', thetas)
+    w.C_t[:] = C_t.ravel()
+    w.aC_t[:] = 99.0         # garbage that initialize must clear
+    evaluate(arrays, [
+        FluidNeighbourCount(dest='water', sources=['water', 'air']),
+        InterfacialSource(dest='water', sources=['air'], dp=dp, Cs=Cs,
+                          theta=thetas[0], sigma_t=sigma_t, alpha=alpha,
+                          nu_w=nu_w),
+        DOTracers(dest='water', sources=['water'], n_tracers=n, dp=dp, Cs=Cs,
+                  sigma_t=sigma_t, alpha=alpha, nu_w=nu_w, D_mol=D_mol,
+                  nu_t_coeff=nu_t_coeff)])
+    got = get(w, 'aC_t').reshape(nw, n)
+    for k, theta in enumerate(thetas):
+        st = dict(state)
+        st['water'] = dict(state['water'], C=C_t[:, k])
+        S = ref_source(st, dp, Cs, theta, sigma_t, alpha, nu_w)[0]
+        expected = ref_do_advection(st) + \
+            ref_do_diffusion(st, D_mol, nu_t_coeff)[0] + S
+        assert_close(got[:, k], expected, 'aC_t, tracer %d' % k)
+        # each term matters in this column (none vanishes by the scene)
+        assert np.abs(ref_do_diffusion(st, D_mol, nu_t_coeff)[0]).max() > 0
+        assert (np.abs(S).max() > 0) == (theta > 0)
+    assert np.all(get(w, 'C') == state['water']['C'])
 
 
 def ref_fluid_acceleration(st, name, scheme):
