@@ -164,6 +164,85 @@ def test_verlet_step_is_dualsphysics_two_level_verlet(tmp_path):
     assert np.max(np.abs(fluid.x - exact)) < 0.05*np.max(np.abs(exact))
 
 
+class KnownDensityRate(Equation):
+    """arho = -kappa (rho - 1000), with no neighbours."""
+
+    def __init__(self, dest, sources, kappa):
+        self.kappa = kappa
+        super(KnownDensityRate, self).__init__(dest, sources)
+
+    def initialize(self, d_idx, d_rho, d_arho):
+        d_arho[d_idx] = -self.kappa*(d_rho[d_idx] - 1000.0)
+
+
+BUFFER_U = np.array([0.4, -0.2, 0.0])
+BUFFER_V = np.array([0.0, 0.1, 0.3])
+
+
+class WallsAndBuffers(Oscillators):
+    """The oscillators beside wall particles (WallStep) whose density has
+    the oscillators' rate, and buffer particles (BufferStep) moving at
+    their own velocity, with a density rate that must not act."""
+
+    def create_particles(self):
+        [fluid] = super(WallsAndBuffers, self).create_particles()
+        wall = get_particle_array(name='wall', x=X0 + 1.0, y=np.zeros(3),
+                                  rho=RHO0.copy(), m=1.0, h=0.01)
+        buf = get_particle_array(name='buffer', x=X0 - 1.0, y=np.zeros(3),
+                                 u=BUFFER_U.copy(), v=BUFFER_V.copy(),
+                                 rho=RHO0.copy(), m=1.0, h=0.01)
+        for pa in (wall, buf):
+            for prop in ('rho0', 'arho', 'verlet_step'):
+                pa.add_property(prop)
+            pa.rho0[:] = pa.rho
+            pa.add_output_arrays(['rho0', 'verlet_step'])
+        return [fluid, wall, buf]
+
+    def create_equations(self):
+        return [Group(equations=[
+            KnownRates(dest='fluid', sources=None, omega2=OMEGA2,
+                       kappa=KAPPA, drift=DRIFT),
+            KnownDensityRate(dest='wall', sources=None, kappa=KAPPA),
+            KnownDensityRate(dest='buffer', sources=None, kappa=KAPPA)])]
+
+    def create_solver(self):
+        from sphreaer_pysph.boundaries import WallStep
+        from sphreaer_pysph.inflow import BufferStep
+        return Solver(dim=2, kernel=WendlandQuintic(dim=2),
+                      integrator=VerletIntegrator(
+                          fluid=FluidStep(), wall=WallStep(),
+                          buffer=BufferStep()),
+                      dt=DT, tf=1.0, adaptive_timestep=False)
+
+
+def test_wall_and_buffer_steps(tmp_path):
+    """WallStep integrates only the density, by the fluid's two-level
+    Verlet (the same Euler resync every 40 steps): the NumPy reference's
+    rho, at fixed positions. BufferStep moves its particles at their own
+    velocity, x + n dt u, and leaves density, velocity and verlet_step
+    alone (a buffer particle fed into the fluid starts with an Euler
+    step)."""
+    from pysph.solver.utils import get_files, load
+    app = WallsAndBuffers(fname='wb')
+    app.run(['-d', str(tmp_path), '-q', '--max-steps', str(STEPS),
+             '--pfreq', str(STEPS)])
+    arrays = load(get_files(str(tmp_path))[-1])['arrays']
+    wall, buf = arrays['wall'], arrays['buffer']
+    _, _, rho, _ = two_level_verlet(STEPS)
+    np.testing.assert_allclose(wall.rho, rho, rtol=1e-12)
+    assert np.all(wall.x == X0 + 1.0) and np.all(wall.y == 0.0)
+    assert np.all(wall.verlet_step == STEPS % 40)
+    # the resync matters for the walls too
+    _, _, rho_verlet, _ = two_level_verlet(STEPS, lambda n: n == 0)
+    assert np.max(np.abs(rho_verlet - rho)) > 1e-6
+    np.testing.assert_allclose(buf.x, X0 - 1.0 + STEPS*DT*BUFFER_U,
+                               rtol=0, atol=1e-13)
+    np.testing.assert_allclose(buf.y, STEPS*DT*BUFFER_V, rtol=0,
+                               atol=1e-13)
+    assert np.all(buf.u == BUFFER_U) and np.all(buf.v == BUFFER_V)
+    assert np.all(buf.rho == RHO0) and np.all(buf.verlet_step == 0.0)
+
+
 def test_fluid_do_step_is_fluid_step_and_carries_c(tmp_path):
     """FluidDOStep (the water's step when it carries DO): its stage1 is a
     copy of FluidStep's (PySPH's GPU code generator reads no inherited
