@@ -116,6 +116,21 @@ class StoreAcceleration(Equation):
         d_tb_a[i + 1] = d_av[d_idx]
 
 
+def _pair_alpha(parameters, dest, group):
+    """The alpha of eq. (7) between ``dest`` and the source group, as the
+    scheme sets it (``ReaerationScheme._artificial_viscosity``): each
+    phase's own (``alpha_air`` for the air, when given) within its phase
+    and against the walls, the mean of the two across the interface."""
+    alpha = parameters['alpha']
+    alpha_air = parameters.get('alpha_air')
+    if alpha_air is None or alpha_air == alpha:
+        return alpha
+    dest_phase = 'air' if dest in dict(GROUPS)['air'] else 'water'
+    if group in ('air', 'water') and group != dest_phase:
+        return 0.5*(alpha + alpha_air)
+    return alpha_air if dest_phase == 'air' else alpha
+
+
 def accelerations(arrays, parameters, dest='water'):
     """Acceleration (ax, ay) of each particle of ``dest`` from each term and
     source group: a dict (term, group) -> (ax, ay), with term 'pressure',
@@ -148,7 +163,7 @@ def accelerations(arrays, parameters, dest='water'):
         pairs.append((('pressure difference', group),
                        PressureDifference(dest, sources)))
         pairs.append((('viscosity', group), MonaghanArtificialViscosity(
-            dest, sources, alpha=parameters['alpha'],
+            dest, sources, alpha=_pair_alpha(parameters, dest, group),
             beta=parameters.get('beta', 0.0))))
     d = arrays[dest]
     n_slots = len(pairs)

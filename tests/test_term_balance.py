@@ -53,6 +53,38 @@ def test_groups_add_up_to_all_sources():
         assert np.allclose(sy, w.av, rtol=1e-10, atol=1e-10*abs(w.av).max())
 
 
+@pytest.mark.parametrize('dest', ['water', 'air'])
+def test_viscosity_groups_are_the_schemes_with_alpha_air(dest):
+    """With the air's own alpha (results.json's ``alpha_air``) the groups'
+    viscosities add up to the scheme's own eq. (7) terms for ``dest``
+    (ReaerationScheme._artificial_viscosity: the mean alpha across the
+    interface); until stop 41 every group took ``alpha``."""
+    from pysph.base.kernels import WendlandQuintic
+    from pysph.sph.equation import Group
+    from pysph.tools.sph_evaluator import SPHEvaluator
+    from sphreaer_pysph import ReaerationScheme
+    arrays = _scene(1.0)
+    for pa in arrays.values():
+        pa.v[:] = np.random.default_rng(5).standard_normal(pa.v.size)
+    params = dict(PARAMS, alpha_air=0.5)
+    parts = accelerations(arrays, params, dest=dest)
+    scheme = ReaerationScheme(water='water', air='air', solids=['wall'],
+                              dim=2, dp=0.01, alpha=0.1, alpha_air=0.5)
+    d = arrays[dest]
+    d.au[:] = 0.0
+    d.av[:] = 0.0
+    SPHEvaluator(list(arrays.values()), [Group(
+        equations=scheme._artificial_viscosity(dest, list(arrays)))],
+        dim=2, kernel=WendlandQuintic(dim=2)).evaluate(0.0, 1e-6)
+    for k, a in enumerate((d.au, d.av)):
+        total = sum(parts[('viscosity', g)][k]
+                    for g in ('air', 'walls', 'water'))
+        assert np.allclose(total, a, rtol=1e-10, atol=1e-10*abs(a).max())
+    # the interface's share is not the one alpha would give
+    cross = parts[('viscosity', 'water' if dest == 'air' else 'air')]
+    assert np.abs(cross[0]).max() > 0
+
+
 def test_walls_brake_moving_water_only():
     """The walls' artificial viscosity brakes water that slides over them
     (downslope here is +x: angle 0) and does nothing to water at rest; the
