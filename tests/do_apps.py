@@ -6,6 +6,28 @@ from pysph.solver.application import Application
 from sphreaer_pysph import ReaerationScheme
 from sphreaer_pysph.particles import lattice, make_phase
 from sphreaer_pysph.examples.dam_break import DamBreak
+from sphreaer_pysph.examples.hydrostatic_tank import HydrostaticTank
+
+
+def wavy_do(x, y, width=0.2, depth=0.1):
+    """A DO field (mg/L) with curvature in x and y, so that eq. (15)'s
+    diffusion acts everywhere in the water, not only beside the air."""
+    return 5.0 + 3.0*np.sin(2*np.pi*x/width)*np.cos(np.pi*y/depth)
+
+
+class TankWithDO(HydrostaticTank):
+    """The hydrostatic tank whose water, with --oxygen, starts at
+    ``wavy_do`` instead of C = 0 (where only the source would act)."""
+
+    def create_particles(self):
+        particles = super().create_particles()
+        water = particles[0]
+        if 'C' in water.properties:
+            water.C[:] = wavy_do(water.x, water.y, self.width,
+                                 self.water_depth)
+            if water.gpu is not None:  # the arrays live on the device
+                water.gpu.push('C')
+        return particles
 
 
 class DiffusionBlock(Application):

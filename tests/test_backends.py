@@ -11,6 +11,12 @@ at start-up); the last output is compared particle by particle, matched by
 The error of a field is measured against its largest magnitude in the serial
 run: ``max|a - b| / max|a|``. Measured (PoCL 3.1 on the CPU, numpy 2.3.5):
 
+The water's DO starts at ``do_apps.wavy_do``, a field with curvature, so
+that advection and diffusion act on it, not only the interfacial source
+(until stop 41 it started at 0 everywhere; in 30 steps C moves by a
+median 8.5e-4 mg/L 4 dp under the surface; the water's C differs from
+serial by 9.5e-7 in single precision and 1.7e-16 in double).
+
 * serial vs OpenMP (2 threads): 0 in every field (bitwise identical: each
   particle sums its neighbours in the same order); bound 1e-12.
 * serial vs OpenCL, double precision (``--use-double``): <= 3e-14; bound
@@ -116,7 +122,26 @@ def check(errors, bound, label):
 
 @pytest.fixture(scope='module')
 def serial(tmp_path_factory):
-    return run_case(tmp_path_factory.mktemp('serial'))
+    out = tmp_path_factory.mktemp('serial')
+    data = run_case(out)
+    data['outdir'] = out
+    return data
+
+
+def test_the_case_moves_the_do(serial):
+    """The compared C is not the source's alone: in the water below the
+    air's reach (where only advection and diffusion act) C has moved from
+    its start, by about D lap(C) t (1e-3 mg/L), far above round-off."""
+    from pysph.solver.utils import get_files, load
+    first = load(get_files(str(serial['outdir']))[0])['arrays']['water']
+    last = serial['arrays']['water']
+    ia = np.argsort(first.get('gid'))
+    ib = np.argsort(last.get('gid'))
+    deep = first.y[ia] < 0.1 - 0.04          # 4 dp under the surface
+    moved = np.abs(last.C[ib] - first.C[ia])[deep]
+    assert np.ptp(first.C) > 5.0
+    print("median |C - C0| below the air's reach: %.3g mg/L" % np.median(moved))
+    assert np.median(moved) > 1e-5, np.median(moved)
 
 
 def test_openmp_matches_serial(serial, tmp_path):
@@ -181,12 +206,13 @@ def test_opencl_matches_serial_with_optional_terms(serial_optional,
 
 
 def _main(argv):
-    """The case's process: the hydrostatic tank with gid = 0..n-1 on each
-    array (to match particles after a reordering)."""
-    sys.path.insert(0, ROOT)
-    from examples.hydrostatic_tank import HydrostaticTank
+    """The case's process: the hydrostatic tank, its water's DO starting
+    at do_apps.wavy_do (so that every DO term acts), with gid = 0..n-1 on
+    each array (to match particles after a reordering)."""
+    sys.path.insert(0, os.path.join(ROOT, 'tests'))
+    from do_apps import TankWithDO
 
-    class NumberedTank(HydrostaticTank):
+    class NumberedTank(TankWithDO):
         def create_particles(self):
             particles = super().create_particles()
             for pa in particles:

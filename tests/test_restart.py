@@ -4,13 +4,13 @@ import numpy as np
 import pytest
 from pysph.solver.utils import get_files, load
 
-from sphreaer_pysph.examples.hydrostatic_tank import HydrostaticTank
+from do_apps import TankWithDO
 
 CASE = ['-q', '--dp', '0.01', '--oxygen', '--pfreq', '100']
 
 
 def run(directory, *args):
-    HydrostaticTank(fname='tank').run(['-d', str(directory)] + CASE +
+    TankWithDO(fname='tank').run(['-d', str(directory)] + CASE +
                                       list(args))
     return get_files(str(directory))
 
