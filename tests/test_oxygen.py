@@ -117,7 +117,8 @@ def test_flat_interface_flux_is_2_1_K(tmp_path):
     reading; docs/theory.md reading 11 states it. Read from the source
     S_C = K A_t (Cs - C) of the last evaluation, over the water columns
     away from the ends of the strip; K from eq. (20) in NumPy with the
-    water's sound speed c0 (no EOS on a frozen flow)."""
+    water's sound speed c0 (the frozen water stays at rho0, where the
+    EOS gives c0)."""
     from do_apps import FrozenInterface
     app = FrozenInterface(fname='frozen')
     files = run_app(app, tmp_path, '--max-steps', '1', '--pfreq', '1')
