@@ -8,14 +8,14 @@ everywhere). Each backend runs in its own process (PySPH's backend is chosen
 at start-up); the last output is compared particle by particle, matched by
 ``gid`` (the OpenCL neighbour search reorders the arrays).
 
-The error of a field is measured against its largest magnitude in the serial
-run: ``max|a - b| / max|a|``. Measured (PoCL 3.1 on the CPU, numpy 2.3.5):
-
 The water's DO starts at ``do_apps.wavy_do``, a field with curvature, so
 that advection and diffusion act on it, not only the interfacial source
 (until stop 41 it started at 0 everywhere; in 30 steps C moves by a
 median 8.5e-4 mg/L 4 dp under the surface; the water's C differs from
 serial by 9.5e-7 in single precision and 1.7e-16 in double).
+
+The error of a field is measured against its largest magnitude in the serial
+run: ``max|a - b| / max|a|``. Measured (PoCL 3.1 on the CPU, numpy 2.3.5):
 
 * serial vs OpenMP (2 threads): 0 in every field (bitwise identical: each
   particle sums its neighbours in the same order); bound 1e-12.
@@ -140,7 +140,8 @@ def test_the_case_moves_the_do(serial):
     deep = first.y[ia] < 0.1 - 0.04          # 4 dp under the surface
     moved = np.abs(last.C[ib] - first.C[ia])[deep]
     assert np.ptp(first.C) > 5.0
-    print("median |C - C0| below the air's reach: %.3g mg/L" % np.median(moved))
+    print("median |C - C0| below the air's reach: %.3g mg/L"
+          % np.median(moved))
     assert np.median(moved) > 1e-5, np.median(moved)
 
 
