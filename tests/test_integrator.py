@@ -265,46 +265,83 @@ def test_fluid_do_step_is_fluid_step_and_carries_c(tmp_path):
     assert np.max(np.abs(plain - C)) > 1e-6
 
 
-@pytest.mark.parametrize('options, limit', [
-    ([], 'cfl'),
-    # a diffusivity 2.5e9 times the molecular one: eq. (22)'s diffusive
-    # velocity 8 D/h then sets the step, so that the branch is seen too
-    (['--D-mol', '5.0'], 'visc')], ids=['air_sound_speed', 'diffusion'])
-def test_adaptive_time_step_is_eq_21_to_23(tmp_path, options, limit):
-    """The step the solver takes is eqs. (21)-(23) with C_CFL = 0.2 applied
-    to the criteria the equations store (tests/test_equations.py checks
-    those against NumPy): dt = 0.2 min(h_min/max(c_i + max_j |mu_ij|),
-    sqrt(h_min/max|f_i|), h_min/max(dt_visc)), from the state after the
-    last evaluation, over every fluid array, on the DO dam break (two
-    phases, walls, DO: all three criteria present) for 30 steps."""
-    class Watched(DamBreakDO):
+class FallingBlock(Application):
+    """A water block at rest density falling freely under a strong gravity
+    (no walls, no air): eq. (21)'s force criterion sqrt(h/|g|), 1.1e-3 s,
+    is below eq. (22)'s h/c0, 1.2e-3 s, and sets the step."""
+    dp = 0.01
+
+    def create_scheme(self):
+        from sphreaer_pysph import ReaerationScheme
+        return ReaerationScheme(water='water', air=None, solids=[], dim=2,
+                                dp=self.dp, c0_water=10.0, gy=-1.0e4,
+                                oxygen=False)
+
+    def configure_scheme(self):
+        self.scheme.configure_solver(tf=1.0, pfreq=1000)
+
+    def create_particles(self):
+        from sphreaer_pysph.particles import lattice, make_phase
+        x, y = lattice(0.0, 0.1, 0.0, 0.05, self.dp)
+        water = make_phase('water', x, y, rho=1000.0, dp=self.dp,
+                           hdx=self.scheme.hdx)
+        self.scheme.setup_properties([water])
+        return [water]
+
+
+def _watched(app_class):
+    """``app_class`` recording, before each step, the solver's dt, the
+    smallest h and the largest of each stored time-step criterion."""
+    class Watched(app_class):
         seen = []
 
         def pre_step(self, solver):
             arrays = solver.particles
             h = min(pa.h.min() for pa in arrays
                     if pa.get_number_of_particles() > 0)
-            big = dict((k, max(float(getattr(pa, k).max()) for pa in arrays
-                               if k in pa.properties and
-                               pa.get_number_of_particles() > 0))
-                       for k in ('dt_cfl', 'dt_force', 'dt_visc'))
+            big = {}
+            for k in ('dt_cfl', 'dt_force', 'dt_visc'):
+                have = [float(getattr(pa, k).max()) for pa in arrays
+                        if k in pa.properties and
+                        pa.get_number_of_particles() > 0]
+                if have:     # PySPH skips a criterion no array stores
+                    big[k] = max(have)
             self.seen.append((solver.count, solver.dt, h, big))
+    return Watched
 
+
+@pytest.mark.parametrize('app_class, options, limit', [
+    (DamBreakDO, ['--dp', '0.01', '--oxygen'], 'cfl'),
+    # a diffusivity 2.5e9 times the molecular one: eq. (22)'s diffusive
+    # velocity 8 D/h then sets the step, so that the branch is seen too
+    (DamBreakDO, ['--dp', '0.01', '--oxygen', '--D-mol', '5.0'], 'visc'),
+    (FallingBlock, [], 'force')],
+    ids=['air_sound_speed', 'diffusion', 'gravity'])
+def test_adaptive_time_step_is_eq_21_to_23(tmp_path, app_class, options,
+                                           limit):
+    """The step the solver takes is eqs. (21)-(23) with C_CFL = 0.2 applied
+    to the criteria the equations store (tests/test_equations.py checks
+    those against NumPy): dt = 0.2 min(h_min/max(c_i + max_j |mu_ij|),
+    sqrt(h_min/max|f_i|), h_min/max(dt_visc)), from the state after the
+    last evaluation, over every fluid array, for 30 steps: on the DO dam
+    break (two phases, walls, DO: all three criteria present), where the
+    air's sound speed sets the step, or a diffusion made fast enough to
+    set it, and on a block falling under a strong gravity, where the force
+    sets it."""
+    Watched = _watched(app_class)
     app = Watched(fname='db')
-    Watched.seen = []
-    app.run(['-d', str(tmp_path), '-q', '--dp', '0.01', '--oxygen',
-             '--max-steps', '30', '--pfreq', '1000'] + options)
+    app.run(['-d', str(tmp_path), '-q', '--max-steps', '30',
+             '--pfreq', '1000'] + options)
     assert app.scheme.cfl == 0.2
     kinds = set()
     # the first step takes the scheme's starting dt (eq. 22 at rest)
     for count, dt, h, big in Watched.seen[1:]:
         candidates = dict(cfl=h/big['dt_cfl'],
-                          force=np.sqrt(h/np.sqrt(big['dt_force'])),
-                          visc=h/big['dt_visc'])
+                          force=np.sqrt(h/np.sqrt(big['dt_force'])))
+        if 'dt_visc' in big:
+            candidates['visc'] = h/big['dt_visc']
         kinds.add(min(candidates, key=candidates.get))
         assert dt == pytest.approx(0.2*min(candidates.values()),
                                    rel=1e-12), count
     assert len(Watched.seen) == 30
-    # the two-phase flow: the air's sound speed sets the step, unless the
-    # diffusion is made faster (the force criterion is not seen here)
     assert kinds == {limit}, kinds
