@@ -80,9 +80,19 @@ def test_viscosity_groups_are_the_schemes_with_alpha_air(dest):
         total = sum(parts[('viscosity', g)][k]
                     for g in ('air', 'walls', 'water'))
         assert np.allclose(total, a, rtol=1e-10, atol=1e-10*abs(a).max())
-    # the interface's share is not the one alpha would give
-    cross = parts[('viscosity', 'water' if dest == 'air' else 'air')]
-    assert np.abs(cross[0]).max() > 0
+    # across the interface: (0.1 + 0.5)/2 = 3 times what alpha gives
+    # (eq. 7 is linear in alpha with beta = 0), within each phase and
+    # against the walls the phase's own alpha
+    plain = accelerations(arrays, PARAMS, dest=dest)
+    other = 'water' if dest == 'air' else 'air'
+    own = 5.0 if dest == 'air' else 1.0
+    for g, factor in ((other, 3.0), ('walls', own), (dest, own)):
+        for k in (0, 1):
+            a, b = parts[('viscosity', g)][k], plain[('viscosity', g)][k]
+            # (the air lies out of the walls' reach in this scene)
+            assert np.abs(b).max() > 0 or (dest, g) == ('air', 'walls'), g
+            assert np.allclose(a, factor*b, rtol=1e-10,
+                               atol=1e-10*abs(a).max()), g
 
 
 def test_walls_brake_moving_water_only():
