@@ -1077,11 +1077,11 @@ def test_do_tracers(state):
         st = dict(state)
         st['water'] = dict(state['water'], C=C_t[:, k])
         S = ref_source(st, dp, Cs, theta, sigma_t, alpha, nu_w)[0]
-        expected = ref_do_advection(st) + \
-            ref_do_diffusion(st, D_mol, nu_t_coeff)[0] + S
+        diffusion = ref_do_diffusion(st, D_mol, nu_t_coeff)[0]
+        expected = ref_do_advection(st) + diffusion + S
         assert_close(got[:, k], expected, 'aC_t, tracer %d' % k)
         # each term matters in this column (none vanishes by the scene)
-        assert np.abs(ref_do_diffusion(st, D_mol, nu_t_coeff)[0]).max() > 0
+        assert np.abs(diffusion).max() > 0
         assert (np.abs(S).max() > 0) == (theta > 0)
     assert np.all(get(w, 'C') == state['water']['C'])
 
