@@ -7,9 +7,10 @@ A `py-spy` profile of a running 3 s Cheng case at dp = 0.008 (stop 37,
 docs/performance.md) put 3.4 % of its time in the blow-up guard's check,
 done before every step, and 1.7 % in writing ``flow_budget.json``, done
 every 200 steps with the whole history rewritten, so growing with the
-run. On the arrays of a spillway output file (default: a resume point
-committed in docs/validation/resume/) it times, round robin, medians of 7
-rounds:
+run. On the arrays of a spillway output file, with the run's
+flow_budget.json beside it (default: the last output of the first resume
+point committed in docs/validation/resume/, whichever case is parked
+there now), it times, round robin, medians of 7 rounds:
 
 * ``guard``: ``BlowUpGuard.find_problem`` against testing every checked
   value with ``np.isfinite`` and comparing every position with the
@@ -31,14 +32,20 @@ import time
 import numpy as np
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
-DEFAULT = os.path.join(ROOT, 'docs', 'validation', 'resume',
-                       'accuracy_cost_dp0.00799')
+#: where the default output file is looked for: the parked cases' resume
+#: points come and go (scripts/park_run.sh), so none is named
+RESUME = os.path.join(ROOT, 'docs', 'validation', 'resume')
 
 
 def _default_file():
     from pysph.solver.utils import get_files
-    files = get_files(DEFAULT, fname='cheng_spillway')
-    return files[-1]
+    for name in sorted(os.listdir(RESUME)):
+        files = get_files(os.path.join(RESUME, name), fname='cheng_spillway')
+        if files:
+            return files[-1]
+    sys.exit('tool_overhead.py: no resume point with a cheng_spillway output '
+             'in %s now; give OUTPUT_FILE, an output of a spillway run with '
+             'its flow_budget.json beside it' % os.path.relpath(RESUME, ROOT))
 
 
 def timed(fn, calls):
