@@ -163,7 +163,9 @@ def test_pressure_outlet_lets_out_what_presses_on_it():
     velocity u + (p - p_b)/(rho0 c) of its phase's particles within
     outlet_length before x_out (means), and stands still rather than push
     back into the domain when that is negative. Air at rest but compressed
-    against the outlet is let out, not held as by a wall."""
+    against the outlet is let out, not held as by a wall. rho0 (2) is
+    neither 1 nor the particles' density, so a lost or squared 1/rho0
+    shows."""
     from pysph.base.utils import get_particle_array
     from sphreaer_pysph.inflow import FlowBoundaries
 
@@ -181,7 +183,7 @@ def test_pressure_outlet_lets_out_what_presses_on_it():
                               outflow={'air': 'air_outlet'},
                               outlet_length=0.2,
                               pressure_outlets={'air': dict(
-                                  rho0=1.0, p_b=1000.0, c=100.0)})
+                                  rho0=2.0, p_b=1000.0, c=50.0)})
         flow.post_step(_Solver())
         return buf
     buf = make(0.5, 1100.0)         # the particle 0.5 m away is ignored
@@ -195,19 +197,21 @@ def test_overfall_outlet_leaves_at_least_at_critical_velocity():
     """A pressure outlet given g (a free overfall) moves its buffer at
     max(u + (p - p_b)/(rho0 c), sqrt(g h)), with h the water's mass within
     outlet_length before x_out over rho0 outlet_length: slow deep water is
-    drawn out at the critical velocity, fast water leaves at its own."""
+    drawn out at the critical velocity, fast water leaves at its own.
+    The water's rho0 (1000) is not its particles' density (1010), so h
+    taken without rho0, or from the particles' density, shows."""
     from pysph.base.utils import get_particle_array
     from sphreaer_pysph.inflow import FlowBoundaries
 
     def make(u_near, g=9.81):
-        # 0.06 kg/m of rho0 = 1 within 0.2 m of x_out: h = 0.3 m
+        # 60 kg/m of rho0 = 1000 within 0.2 m of x_out: h = 0.3 m
         water = get_particle_array(name='water', x=[0.5, 0.85, 0.9, 0.95],
                                    y=[0.0]*4, u=[9.0] + [u_near]*3,
                                    p=[5e3] + [1000.0]*3,
-                                   m=[0.5] + [0.02]*3, rho=[1.0]*4)
+                                   m=[500.0] + [20.0]*3, rho=[1010.0]*4)
         buf = get_particle_array(name='outlet', x=[1.05, 1.1], y=[0.0]*2,
-                                 u=[0.0, 0.0], m=[1.0]*2, rho=[1.0]*2)
-        po = dict(rho0=1.0, p_b=1000.0, c=100.0)
+                                 u=[0.0, 0.0], m=[20.0]*2, rho=[1010.0]*2)
+        po = dict(rho0=1000.0, p_b=1000.0, c=100.0)
         if g:
             po['g'] = g
         FlowBoundaries([water, buf], inflow={}, x_in=0.0,
