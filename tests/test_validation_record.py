@@ -49,6 +49,36 @@ def test_record_is_consistent(path):
     assert rec['steps'] > 0 and rec['wall_time'] > 0
 
 
+@pytest.mark.parametrize('path', RECORDS, ids=os.path.basename)
+def test_record_budgets_add_up(path):
+    """Each budget's closure is the sum of its recorded terms (in - out -
+    back - stored change; for the DO in + source + exchange - out - stored
+    change, docs/results.md), so no term was edited apart from it; and
+    where the DO exchange is metered (since stop 14) the DO budget closes
+    to round-off, 1e-9 of its largest term. Older records' DO closure
+    holds the unmetered exchange, and the oldest (cheng_dp006_warm*) have
+    no DO closure: only their mass budgets are checked."""
+    with open(path) as f:
+        budgets = json.load(f)['budgets']
+    for phase in ('water', 'air'):
+        b = budgets[phase]
+        total = (b['mass_in'] - b['mass_out'] - b['mass_back'] -
+                 b['stored_change'])
+        scale = max(b['mass_in'], b['mass_out'], abs(b['stored_change']))
+        assert abs(total - b['closure']) <= 1e-12*scale
+    do = budgets['do']
+    if do.get('closure') is None:
+        return
+    exchange = do.get('exchange') or 0.0
+    total = (do['do_in'] + do['source'] + exchange - do['do_out'] -
+             do['stored_change'])
+    scale = max(do['do_in'], do['do_out'], abs(do['source']),
+                abs(do['stored_change']))
+    assert abs(total - do['closure']) <= 1e-12*scale
+    if do.get('exchange') is not None:
+        assert abs(do['closure']) <= 1e-9*scale
+
+
 #: every committed record, of both scenes (not the budgets of the parked
 #: runs under docs/validation/resume/: resume points, not records; nor the
 #: DO depth profiles under docs/validation/depth/, analyses of records'
