@@ -325,13 +325,20 @@ def test_water_and_air(chanson, cheng):
         assert wx.size == pytest.approx(n, rel=0.02)
         assert np.all(wy <= g.pool_level) and np.all(wx <= g.water_x_end)
         ax, ay = g.air_points()
-        fx, fy = g.fluid_points()
-        assert ax.size + wx.size == fx.size
+        # the air is the box above the pool, and past it over the solid
+        assert np.all((ay > g.pool_level) | (ax > g.water_x_end))
         bx, by = g.air_points(band=0.05)
         assert 0 < bx.size < ax.size
         top = np.where(bx <= g.water_x_end,
                        np.maximum(g.pool_level, g.surface(bx)), g.surface(bx))
         assert np.all(by <= top + 0.05 + 1e-12)
+        # the blanket covers the pool, not only the solid: over the deep
+        # pool each column holds the band's 0.05/dp rows above its level
+        pool = (bx < g.water_x_end) & (g.surface(bx) < g.pool_level - 0.1)
+        columns, counts = np.unique(np.round(bx[pool]/g.dp), return_counts=True)
+        assert columns.size > 0.2/g.dp
+        assert np.all(by[pool] > g.pool_level)
+        assert np.all(np.abs(counts - 0.05/g.dp) <= 1)
 
 
 def test_cell_lattice():
