@@ -140,3 +140,31 @@ def test_pressure_difference_and_support_deficit():
     ax = sum(acc[('pressure difference', g)][0] for g in
              ('air', 'walls', 'water'))
     assert np.allclose(ax[inner], G/1000.0, rtol=0.05)
+
+
+def test_sound_speeds_are_the_phases_eos_slopes():
+    """The sound speed term_balance gives each array (and its reference
+    tests above inherit) is sqrt(dp/drho) of its phase's eq. (10), by a
+    centred difference of the EOS written here: the air's constants for
+    the air and its buffers, the water's for the water, its buffers and
+    the walls, at densities away from rest."""
+    from sphreaer_pysph.term_balance import _set_sound_speeds
+    params = dict(PARAMS, rho0_water=1000.0, gamma_water=7.0,
+                  rho0_air=1.09, gamma_air=1.4)
+    rho = {'water': [990.0, 1000.0, 1030.0], 'inlet': [1010.0],
+           'outlet': [995.0], 'wall': [1100.0],
+           'air': [1.0, 1.09, 1.3], 'air_inlet': [1.2], 'air_outlet': [1.05]}
+    arrays = dict((name, get_particle_array(name=name, rho=r))
+                  for name, r in rho.items())
+    _set_sound_speeds(arrays, params)
+    for name, pa in arrays.items():
+        air = name.startswith('air')
+        rho0, gamma, c0 = ((1.09, 1.4, 474.1) if air else (1000.0, 7.0, 35.0))
+        B = rho0*c0**2/gamma
+
+        def p(r):
+            return B*((r/rho0)**gamma - 1.0) + 3500.0
+        r = np.asarray(rho[name])
+        step = 1e-6*r
+        slope = (p(r + step) - p(r - step))/(2*step)
+        assert pa.cs == pytest.approx(np.sqrt(slope), rel=1e-6), name
