@@ -23,6 +23,7 @@ import numpy as np
 
 from sphreaer_pysph import probes
 from sphreaer_pysph.geometry import ChengSpillway
+from sphreaer_pysph.errors import InputError
 from sphreaer_pysph.spillway import SpillwayScene
 
 
@@ -69,6 +70,14 @@ class ChengScene(SpillwayScene):
             if getattr(o, key) is None:
                 setattr(o, key, value)
         super().consume_user_options()
+        # E20 needs the water temperature at which Cs is fresh water's
+        # saturation: refused here, not when the results are written
+        Cs = self.scheme.Cs
+        if not probes.saturation_do(40.0) <= Cs <= probes.saturation_do(0.0):
+            raise InputError(
+                '--Cs must be the saturation DO of fresh water at 0-40 C, '
+                '%.2f-%.2f mg/L (E20 needs its temperature), got %r'
+                % (probes.saturation_do(40.0), probes.saturation_do(0.0), Cs))
 
     def parameters(self):
         p = super().parameters()

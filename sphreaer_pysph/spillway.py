@@ -451,9 +451,13 @@ class SpillwayScene(Search2D, Application):
             raise InputError('--air-band must be >= %.4f m (dc/2, or the '
                              'viscous warm start\'s film, + 3 dp), got %r'
                              % (least, self.air_band))
-        if not o.output_interval > 0:
-            raise InputError('--output-interval must be > 0, got %r'
-                             % o.output_interval)
+        if not 0 < o.output_interval < float('inf'):
+            raise InputError('--output-interval must be > 0 and finite, '
+                             'got %r' % o.output_interval)
+        # PySPH's --pfreq would replace the scenes' own (no iteration-count
+        # outputs: configure_scheme) and divides by it at every step
+        if getattr(o, 'freq', None) is not None and not o.freq > 0:
+            raise InputError('--pfreq must be > 0, got %r' % o.freq)
         self.dp = o.dp
         self.q = o.q
         try:
@@ -467,6 +471,9 @@ class SpillwayScene(Search2D, Application):
                              % o.air_inflow_speed)
         self.final_time = o.final_time if o.final_time is not None \
             else self.default_tf
+        if not 0 < self.final_time < float('inf'):
+            raise InputError('--tf must be > 0 and finite (s), got %r'
+                             % self.final_time)
         if o.average_from is not None and not \
                 0 <= o.average_from < self.final_time:
             raise InputError('--average-from must be in [0, tf = %g), got %r'

@@ -33,6 +33,16 @@ def sphreaer(*args, timeout=900):
     ('cheng_spillway', ['--air-band', '0.01'], '--air-band'),
     ('cheng_spillway', ['--tank-depth', '0.05'], '--tank-depth'),
     ('cheng_spillway', ['--output-interval', '0'], '--output-interval'),
+    ('cheng_spillway', ['--output-interval', 'inf'], '--output-interval'),
+    ('cheng_spillway', ['--tf', '0'], '--tf'),
+    ('chanson_chute', ['--tf', '-1'], '--tf'),
+    ('cheng_spillway', ['--tf', 'nan'], '--tf'),
+    # PySPH divides by it at every step
+    ('chanson_chute', ['--pfreq', '0'], '--pfreq'),
+    # E20 needs the temperature at which Cs is the saturation: refused
+    # before the run, not when its results are written
+    ('cheng_spillway', ['--Cs', '20'], '--Cs'),
+    ('cheng_spillway', ['--Cs', '0'], '--Cs'),
     ('chanson_chute', ['--dp', '0.03'], 'too coarse'),
     ('chanson_chute', ['--tank-depth', '0.1'], '--tank-depth'),
     ('cheng_spillway', ['--c0-air', '-3'], 'c0_air'),
