@@ -181,9 +181,14 @@ def test_chanson_weir(chanson):
     assert np.allclose(chanson.surface(xs), zc, atol=1e-12)
     assert chanson.surface(0.6 + 1e-7) == pytest.approx(zc - 0.1, abs=1e-12)
     assert chanson.weir_brink == pytest.approx((0.6, 0.9))
-    # the weir length is the brink minus the upstream face
-    faces = [x for x, y in chanson.profile.vertices if abs(x) < 1e-12]
-    assert faces and chanson.weir_brink[0] - 0.0 == pytest.approx(0.6)
+    # the weir length is the brink minus the upstream face, both corners
+    # of the wall's own profile: the face rises from the reservoir's floor
+    # to the rounded corner at x = 0, the brink is a vertex at x = 0.6
+    faces = sorted(y for x, y in chanson.profile.vertices if abs(x) < 1e-12)
+    assert faces[0] == pytest.approx(0.6, abs=1e-12)
+    assert faces[-1] == pytest.approx(zc - r, abs=1e-12)
+    assert any(abs(x - 0.6) < 1e-12 and abs(y - zc) < 1e-12
+               for x, y in chanson.profile.vertices)
 
 
 def test_cheng_steps_on_the_design_slope(cheng):
