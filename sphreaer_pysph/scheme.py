@@ -356,6 +356,10 @@ class ReaerationScheme(Scheme):
         if len(thetas) > MAX_TRACERS:
             raise InputError('at most %d tracer_thetas, got %d'
                              % (MAX_TRACERS, len(thetas)))
+        if len(set(thetas)) < len(thetas):
+            raise InputError('tracer_thetas must differ from each other (a '
+                             'repeat is the same DO twice), got %r'
+                             % (thetas,))
         if not (self.oxygen and self.hydrodynamics and self.air_phase
                 and self.air):
             raise InputError(
@@ -752,7 +756,10 @@ def _theta_list(text):
     argparse's one-line error)."""
     import argparse
     try:
-        return tuple(float(t) for t in text.split(',') if t.strip())
+        # an empty entry ("0.2,", ",", "") is a slip, not "no tracer": the
+        # default is none
+        return tuple(float(t) if t.strip() else float('x')
+                     for t in text.split(','))
     except ValueError:
         raise argparse.ArgumentTypeError(
             'comma-separated numbers expected, got %r' % text)

@@ -52,6 +52,7 @@ def test_tracers_are_built_only_when_asked():
     (dict(tracer_thetas=(0.2,), hydrodynamics=False), 'need the oxygen'),
     (dict(tracer_thetas=(0.2,), air_phase=False), 'need the oxygen'),
     (dict(tracer_thetas='abc'), 'must be numbers'),
+    (dict(tracer_thetas=(0.2, 0.5, 0.2)), 'differ from each other'),
 ])
 def test_bad_tracer_thetas_are_refused(kw, words):
     with pytest.raises(InputError) as info:
@@ -112,10 +113,13 @@ def test_tracers_refuse_an_integrator_that_does_not_step_them():
     _scheme().configure_solver(integrator_cls=EPECIntegrator)
 
 
-def test_tracer_thetas_option_is_one_line_error_on_bad_text(tmp_path):
+@pytest.mark.parametrize('text', ['0.2,x', '0.2,', ',', ''])
+def test_tracer_thetas_option_is_one_line_error_on_bad_text(tmp_path, text):
+    """A bad number, or an empty entry (which would have meant fewer
+    tracers than written, silently)."""
     proc = subprocess.run(
         [sys.executable, '-m', 'sphreaer_pysph.cli', 'run', 'cheng_spillway',
-         '--tracer-thetas', '0.2,x', '-d', str(tmp_path/'out')],
+         '--tracer-thetas', text, '-d', str(tmp_path/'out')],
         capture_output=True, text=True, timeout=120)
     assert proc.returncode != 0
     assert 'comma-separated numbers expected' in proc.stderr, proc.stderr
