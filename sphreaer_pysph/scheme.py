@@ -291,29 +291,29 @@ class ReaerationScheme(Scheme):
         """Raise InputError (a ValueError), with the parameter's name, for a
         value that cannot give a meaningful run (before anything is
         compiled)."""
+        inf = float('inf')
         positive = ['dp', 'hdx', 'rho0_water', 'rho0_air', 'c0_water',
-                    'gamma_water', 'gamma_air', 'cfl']
+                    'gamma_water', 'gamma_air', 'cfl', 'sigma_t']
         non_negative = ['alpha', 'beta', 'xsph_eps', 'D_mol', 'Cs', 'theta',
                         'nu_water']
-        for name in positive:
+        # the comparisons refuse NaN too; inf passes "> 0" but is no value
+        for name in positive + ['c0_air', 'sigma_K']:
             value = getattr(self, name)
-            if not value > 0:
-                raise InputError('%s must be > 0, got %r' % (name, value))
-        for name in non_negative:
+            if (value is not None or name in positive) and \
+                    not 0 < value < inf:
+                raise InputError('%s must be > 0 and finite, got %r'
+                                 % (name, value))
+        for name in non_negative + ['p_b', 'alpha_c', 'alpha_air',
+                                    'density_diffusion', 'air_shifting']:
             value = getattr(self, name)
-            if not value >= 0:
-                raise InputError('%s must be >= 0, got %r' % (name, value))
-        for name in ('p_b', 'alpha_c', 'alpha_air', 'density_diffusion',
-                     'air_shifting'):
-            value = getattr(self, name)
-            if value is not None and not value >= 0:
-                raise InputError('%s must be >= 0, got %r' % (name, value))
-        if self.c0_air is not None and not self.c0_air > 0:
-            raise InputError('c0_air must be > 0, got %r' % self.c0_air)
-        if not self.sigma_t > 0:
-            raise InputError('sigma_t must be > 0, got %r' % self.sigma_t)
-        if self.sigma_K is not None and not self.sigma_K > 0:
-            raise InputError('sigma_K must be > 0, got %r' % self.sigma_K)
+            if (value is not None or name in non_negative) and \
+                    not 0 <= value < inf:
+                raise InputError('%s must be >= 0 and finite, got %r'
+                                 % (name, value))
+        if self.cfl > 1:
+            raise InputError('cfl must be <= 1 (eqs. 21-23: a step no '
+                             'longer than the time a signal takes across '
+                             'h; the paper uses 0.2), got %r' % self.cfl)
         if self.water_continuity not in WATER_CONTINUITY:
             raise InputError('water_continuity must be one of %s, got %r' % (
                 WATER_CONTINUITY, self.water_continuity))

@@ -117,6 +117,11 @@ def test_paper_sound_speeds():
     (dict(pressure_form='foo'), 'pressure_form'), (dict(dim=3), 'dim'),
     (dict(cfl=0.0), 'cfl'), (dict(c0_air=0.0), 'c0_air'),
     (dict(hydrodynamics=False, oxygen=False), 'nothing to simulate'),
+    # infinite or NaN values pass a bare "> 0" but are no parameter
+    (dict(c0_water=float('inf')), 'c0_water'),
+    (dict(D_mol=float('inf')), 'D_mol'), (dict(p_b=float('inf')), 'p_b'),
+    (dict(alpha=float('nan')), 'alpha'), (dict(c0_air=float('inf')), 'c0_air'),
+    (dict(cfl=1.5), 'cfl must be <= 1'),
 ])
 def test_bad_parameters_rejected(kw, word):
     params = dict(water='water', air='air', solids=['wall'], dim=2, dp=0.01)
