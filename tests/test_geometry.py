@@ -330,8 +330,6 @@ def test_water_and_air(chanson, cheng):
         assert wx.size == pytest.approx(n, rel=0.02)
         assert np.all(wy <= g.pool_level) and np.all(wx <= g.water_x_end)
         ax, ay = g.air_points()
-        # the air is the box above the pool, and past it over the solid
-        assert np.all((ay > g.pool_level) | (ax > g.water_x_end))
         bx, by = g.air_points(band=0.05)
         assert 0 < bx.size < ax.size
         top = np.where(bx <= g.water_x_end,

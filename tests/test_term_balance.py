@@ -147,10 +147,11 @@ def test_sound_speeds_are_the_phases_eos_slopes():
     tests above inherit) is sqrt(dp/drho) of its phase's eq. (10), by a
     centred difference of the EOS written here: the air's constants for
     the air and its buffers, the water's for the water, its buffers and
-    the walls, at densities away from rest."""
+    the walls, at densities away from rest; the run's constants
+    (results.json's parameters), not the scheme's defaults."""
     from sphreaer_pysph.term_balance import _set_sound_speeds
-    params = dict(PARAMS, rho0_water=1000.0, gamma_water=7.0,
-                  rho0_air=1.09, gamma_air=1.4)
+    params = dict(PARAMS, rho0_water=998.0, gamma_water=7.15,
+                  rho0_air=1.2, gamma_air=1.3)
     rho = {'water': [990.0, 1000.0, 1030.0], 'inlet': [1010.0],
            'outlet': [995.0], 'wall': [1100.0],
            'air': [1.0, 1.09, 1.3], 'air_inlet': [1.2], 'air_outlet': [1.05]}
@@ -159,7 +160,7 @@ def test_sound_speeds_are_the_phases_eos_slopes():
     _set_sound_speeds(arrays, params)
     for name, pa in arrays.items():
         air = name.startswith('air')
-        rho0, gamma, c0 = ((1.09, 1.4, 474.1) if air else (1000.0, 7.0, 35.0))
+        rho0, gamma, c0 = ((1.2, 1.3, 474.1) if air else (998.0, 7.15, 35.0))
         B = rho0*c0**2/gamma
 
         def p(r):

@@ -49,7 +49,18 @@ def test_record_is_consistent(path):
     assert rec['steps'] > 0 and rec['wall_time'] > 0
 
 
-@pytest.mark.parametrize('path', RECORDS, ids=os.path.basename)
+#: every committed record, of both scenes (not the budgets of the parked
+#: runs under docs/validation/resume/: resume points, not records; nor the
+#: DO depth profiles under docs/validation/depth/, analyses of records'
+#: run folders by scripts/do_depth_profile.py)
+ALL_RECORDS = sorted(
+    p for p in glob.glob(os.path.join(HERE, '..', 'docs', 'validation',
+                                      '**', '*.json'), recursive=True)
+    if os.sep + 'resume' + os.sep not in p and
+    os.sep + 'depth' + os.sep not in p)
+
+
+@pytest.mark.parametrize('path', ALL_RECORDS, ids=os.path.basename)
 def test_record_budgets_add_up(path):
     """Each budget's closure is the sum of its recorded terms (in - out -
     back - stored change; for the DO in + source + exchange - out - stored
@@ -57,16 +68,20 @@ def test_record_budgets_add_up(path):
     where the DO exchange is metered (since stop 14) the DO budget closes
     to round-off, 1e-9 of its largest term. Older records' DO closure
     holds the unmetered exchange, and the oldest (cheng_dp006_warm*) have
-    no DO closure: only their mass budgets are checked."""
+    no DO closure: only their mass budgets are checked. Every record of
+    both scenes; a water-only run has no air budget, a hydrodynamics-only
+    one no DO budget."""
     with open(path) as f:
         budgets = json.load(f)['budgets']
     for phase in ('water', 'air'):
+        if phase not in budgets:
+            continue
         b = budgets[phase]
         total = (b['mass_in'] - b['mass_out'] - b['mass_back'] -
                  b['stored_change'])
         scale = max(b['mass_in'], b['mass_out'], abs(b['stored_change']))
         assert abs(total - b['closure']) <= 1e-12*scale
-    do = budgets['do']
+    do = budgets.get('do') or {}
     if do.get('closure') is None:
         return
     exchange = do.get('exchange') or 0.0
@@ -77,17 +92,6 @@ def test_record_budgets_add_up(path):
     assert abs(total - do['closure']) <= 1e-12*scale
     if do.get('exchange') is not None:
         assert abs(do['closure']) <= 1e-9*scale
-
-
-#: every committed record, of both scenes (not the budgets of the parked
-#: runs under docs/validation/resume/: resume points, not records; nor the
-#: DO depth profiles under docs/validation/depth/, analyses of records'
-#: run folders by scripts/do_depth_profile.py)
-ALL_RECORDS = sorted(
-    p for p in glob.glob(os.path.join(HERE, '..', 'docs', 'validation',
-                                      '**', '*.json'), recursive=True)
-    if os.sep + 'resume' + os.sep not in p and
-    os.sep + 'depth' + os.sep not in p)
 
 
 def test_records_page_is_the_records(tmp_path, monkeypatch):
