@@ -71,13 +71,13 @@ class ChengScene(SpillwayScene):
                 setattr(o, key, value)
         super().consume_user_options()
         # E20 needs the water temperature at which Cs is fresh water's
-        # saturation: refused here, not when the results are written
-        Cs = self.scheme.Cs
-        if not probes.saturation_do(40.0) <= Cs <= probes.saturation_do(0.0):
-            raise InputError(
-                '--Cs must be the saturation DO of fresh water at 0-40 C, '
-                '%.2f-%.2f mg/L (E20 needs its temperature), got %r'
-                % (probes.saturation_do(40.0), probes.saturation_do(0.0), Cs))
+        # saturation (probes.water_temperature, whose range is the rule):
+        # refused here, not when the results are written
+        try:
+            probes.water_temperature(self.scheme.Cs)
+        except ValueError as exc:
+            raise InputError('--Cs: %s (E20 needs the water temperature)'
+                             % exc)
 
     def parameters(self):
         p = super().parameters()

@@ -755,11 +755,13 @@ def _theta_list(text):
     """``--tracer-thetas``: comma-separated numbers (a bad one is
     argparse's one-line error)."""
     import argparse
+    entries = text.split(',')
     try:
         # an empty entry ("0.2,", ",", "") is a slip, not "no tracer": the
         # default is none
-        return tuple(float(t) if t.strip() else float('x')
-                     for t in text.split(','))
+        if not all(t.strip() for t in entries):
+            raise ValueError(text)
+        return tuple(float(t) for t in entries)
     except ValueError:
         raise argparse.ArgumentTypeError(
             'comma-separated numbers expected, got %r' % text)
