@@ -95,7 +95,8 @@ class RunRecord(Tool):
         #: the code that runs (a report made later may run other code),
         #: per segment of a restarted run
         self.segments = [dict(from_step=0, commit=START_COMMIT,
-                              command=app._command())]
+                              command=app._command(),
+                              parameters=app.physics())]
         self.source = SourceIntegral(flow.water)
         if resume is not None:
             self._resume(resume)
@@ -109,7 +110,8 @@ class RunRecord(Tool):
             dict(from_step=0, commit=saved.get('commit'), command=None)]
         self.segments.append(dict(from_step=record['step'],
                                   commit=START_COMMIT,
-                                  command=self.app._command()))
+                                  command=self.app._command(),
+                                  parameters=self.app.physics()))
         self.start = time.time() - record['wall_time']
         if record.get('cpu_time') is None:
             self.cpu_from_step = record['step']
@@ -287,6 +289,13 @@ def git_commit():
 #: after the setup and the compiling (minutes), it could name a commit made
 #: meanwhile (stop 37: a run started at 18ee0c0 recorded 'fe545d8-dirty').
 START_COMMIT = git_commit()
+
+
+#: The results.json parameters that a continued run may change: how it
+#: is run and written, not what it computes (the warm start acts at t = 0
+#: only, --reset-wall-density at the restart itself).
+RUN_CONTROL = ('output_interval', 'openmp', 'neighbour_search',
+               'warm_start', 'warm_start_film', 'reset_wall_density')
 
 
 #: PySPH neighbour searches that segfault on the spillway scenes (measured
@@ -484,6 +493,18 @@ class SpillwayScene(Search2D, Application):
                 '(%s) crash these scenes with a segmentation fault; use the '
                 'default ll, or sh, esh, strat_hash, tree, comp_tree, box, ci'
                 % (o.nnps, ', '.join(CRASHING_NNPS)))
+        if getattr(o, 'nnps', 'll') == 'gpu_octree':
+            raise InputError('--nnps gpu_octree is a search of --opencl/'
+                             '--cuda runs, which the spillway scenes do not '
+                             'make; use the default ll (or sh, tree, ...)')
+        default = self.scheme.default_kernel(2).__class__.__name__
+        if getattr(o, 'kernel', None) not in (None, default):
+            # the wall's layers, the buffers' lengths and the probes'
+            # reach are the support of the paper's kernel (eq. 2)
+            raise InputError('--kernel %s: the spillway scenes use the '
+                             'paper\'s %s kernel (eq. 2), for whose support '
+                             'their walls, buffers and probes are sized'
+                             % (o.kernel, default))
         if o.reset_wall_density and self.scheme.wall_pressure != 'dynamic':
             raise InputError('--reset-wall-density resets the continuity '
                              'density of --wall-pressure dynamic; walls '
@@ -600,8 +621,49 @@ class SpillwayScene(Search2D, Application):
                                len(later), step,
                                os.path.basename(later[0]), why))
 
+    def _check_restart_run(self):
+        """Refuse a restart that the options do not fit: a restart file
+        whose particles were made at another dp (their h), and a restart
+        in the run's own folder (--continue) whose physics differ from
+        those its last segment recorded in flow_budget.json (a run made of
+        segments with different options is no run; to change them, restart
+        into another folder, whose results.json lists each segment's)."""
+        if self.resume is None:
+            return
+        from pysph.solver.utils import load
+        restart = self.options.restart_file
+        water = load(restart)['arrays'].get('water')
+        if water is None:
+            raise InputError('--restart-file %s: no water array, not an '
+                             'output of a spillway scene' % restart)
+        h, hdx = float(np.median(water.get('h'))), self.scheme.hdx
+        if abs(h - hdx*self.dp) > 1e-6*hdx*self.dp:
+            raise InputError(
+                '--restart-file %s: its particles have h = %.6g m (dp = '
+                '%.6g m at hdx = %g), not this run\'s %.6g m (--dp %g); '
+                'give the run\'s --dp' % (restart, h, h/hdx, hdx,
+                                          hdx*self.dp, self.dp))
+        same_run = os.path.abspath(os.path.dirname(restart)) == \
+            os.path.abspath(self.output_dir)
+        before = (self.resume.get('segments') or [{}])[-1].get('parameters')
+        if not same_run or before is None:   # None: recorded before stop 43
+            return
+        now = self.physics()
+        changed = ['%s %r (now %r)' % (k, before.get(k), now.get(k))
+                   for k in sorted(set(before) | set(now))
+                   if before.get(k) != now.get(k)]
+        if changed:
+            flag = ('--continue' if self.options.continue_run else
+                    '--restart-file %s' % restart)
+            raise InputError(
+                '%s in %s: the run was made with %s; continue it with its '
+                'own options (flow_budget.json\'s segments hold its '
+                'commands) or restart into another folder (-d)'
+                % (flag, self.output_dir, ', '.join(changed)))
+
     def _create_particles(self, particle_factory, *args, **kw):
         self._check_restart_folder()
+        self._check_restart_run()
         super(SpillwayScene, self)._create_particles(particle_factory, *args,
                                                      **kw)
         if self.options.restart_file is not None:
@@ -831,6 +893,14 @@ class SpillwayScene(Search2D, Application):
                                    if search_2d_wanted(self.options, 2)
                                    else self.options.nnps))
         return p
+
+    def physics(self):
+        """The parameters that define what the run computes (those of
+        :meth:`parameters` less RUN_CONTROL), as flow_budget.json stores
+        them (through JSON, so that they compare with a stored set)."""
+        p = self.parameters()
+        return json.loads(json.dumps(dict(
+            (k, v) for k, v in p.items() if k not in RUN_CONTROL)))
 
     def _uses_openmp(self):
         """Whether the run asked for OpenMP: compyle's ``--openmp`` (dest

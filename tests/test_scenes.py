@@ -61,6 +61,11 @@ def sphreaer(*args, timeout=900):
     # PySPH's space-filling-curve searches segfault on these scenes
     ('cheng_spillway', ['--nnps', 'sfc'], '--nnps'),
     ('chanson_chute', ['--nnps', 'strat_sfc'], '--nnps'),
+    # a GPU search on the CPU: PySPH's own setup fails with a NameError
+    ('cheng_spillway', ['--nnps', 'gpu_octree'], 'gpu_octree'),
+    # the walls, buffers and probes are sized for the paper's kernel
+    ('cheng_spillway', ['--kernel', 'QuinticSpline'], 'WendlandQuintic'),
+    ('chanson_chute', ['--kernel', 'CubicSpline'], 'WendlandQuintic'),
     # the open boundaries work on the host arrays only
     ('cheng_spillway', ['--opencl'], 'CPU only'),
     ('chanson_chute', ['--cuda'], 'CPU only'),
@@ -667,6 +672,41 @@ def test_continue_of_a_blown_up_run_is_refused(cheng_run, tmp_path):
     lines = [l for l in proc.stderr.strip().splitlines() if l]
     assert len(lines) == 1 and 'blow-up dump of step %d' % step in \
         lines[0], proc.stderr
+
+
+def test_restart_at_another_dp_is_refused(cheng_run, tmp_path):
+    """A restart file's particles carry their spacing (h = hdx dp): a
+    restart with another --dp would set the buffers, the walls' reach and
+    the probes for particles that are not there. One line naming both,
+    exit status 2, before compiling."""
+    at = get_files(str(cheng_run))[-1]
+    proc = sphreaer('run', 'cheng_spillway', '--dp', '0.007', '-q', '-d',
+                    tmp_path/'out', '--restart-file', at, timeout=120)
+    assert proc.returncode == 2, proc.stderr
+    lines = [l for l in proc.stderr.strip().splitlines() if l]
+    assert len(lines) == 1 and 'dp = 0.008' in lines[0] and \
+        '--dp 0.007' in lines[0], proc.stderr
+
+
+def test_continue_with_other_physics_is_refused(cheng_run, tmp_path):
+    """--continue with options that change what the run computes (here
+    theta and the air's viscosity) would make one record of two models:
+    refused in one line naming each change, before compiling; the
+    outputs' interval is no physics and may change."""
+    folder = tmp_path/'run'
+    shutil.copytree(str(cheng_run), str(folder))
+    args = ['run', 'cheng_spillway', '--dp', '0.008', '--tf', '0.008', '-q',
+            '-d', folder, '--continue']
+    proc = sphreaer(*(args + ['--output-interval', '0.001', '--theta', '0.3',
+                              '--alpha-air', '0.05']), timeout=120)
+    assert proc.returncode == 2, proc.stderr
+    lines = [l for l in proc.stderr.strip().splitlines() if l]
+    assert len(lines) == 1 and 'theta 0.2 (now 0.3)' in lines[0] and \
+        'alpha_air None (now 0.05)' in lines[0], proc.stderr
+    assert 'output_interval' not in lines[0]
+    saved = json.loads((folder/'flow_budget.json').read_text())
+    assert saved['segments'][-1]['parameters']['theta'] == 0.2
+    assert 'output_interval' not in saved['segments'][-1]['parameters']
 
 
 def test_restart_without_budget_record_is_refused(cheng_run, tmp_path):
