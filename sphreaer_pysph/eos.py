@@ -51,3 +51,25 @@ class TaitEOSBackground(Equation):
         ratio = d_rho[d_idx]/self.rho0
         d_p[d_idx] = self.B*(pow(ratio, self.gamma) - 1.0) + self.p_b
         d_cs[d_idx] = self.c0*pow(ratio, 0.5*(self.gamma - 1.0))
+
+
+def reference_sound_speed(u_max, depth, g=9.81):
+    r"""**The water's reference sound speed**, eq. (11)
+
+    .. math::
+
+        c_{0w} = 10 \max\left(U_{w\max}, \sqrt{g L_w}\right)
+
+    with :math:`U_{w\max}` the water's largest speed and :math:`L_w` the
+    water depth of the flow field (m): the Mach number is then at most 0.1,
+    so that the density varies by about :math:`(U/c_{0w})^2 < 1\,\%`.
+    The scenes take ``c0_water`` from Tables 1 and 3 (28 and 35 m/s) and
+    their results.json's ``mach`` measures :math:`U_{w\max}` of the run
+    against it (docs/results.md).
+    """
+    values = dict(u_max=u_max, depth=depth, g=g)
+    for name, value in values.items():
+        if not 0 <= value < float('inf'):
+            raise ValueError('%s must be >= 0 and finite, got %r'
+                             % (name, value))
+    return 10.0*max(u_max, (g*depth)**0.5)

@@ -41,6 +41,7 @@ from pysph.sph.scheme import add_bool_argument
 from pysph.solver.tools import Tool
 
 from .budget import SourceIntegral
+from .eos import reference_sound_speed
 from .errors import InputError
 from .geometry import cell_lattice, duct_lid
 from .guard import BlowUpGuard, read_blow_up
@@ -947,6 +948,7 @@ class SpillwayScene(Search2D, Application):
         results.update(self._run_numbers(data))
         results['budgets'] = self._budgets(arrays)
         results['discharge'] = self._discharges(arrays, times, window)
+        results['mach'] = self._mach(arrays, times)
         results.update(self.case_results(arrays, times, window))
         tracers = self.tracer_results(arrays, times, window)
         if tracers:
@@ -957,6 +959,24 @@ class SpillwayScene(Search2D, Application):
         self.plot_snapshot(arrays[-1], times[-1])
         self.case_plots(results)
         return results
+
+    def _mach(self, arrays, times):
+        """Eq. (11) on the run: the water's largest speed over the
+        folder's outputs, its Mach number against the run's c0_water (the
+        paper's bound: 0.1) and the c0 that eq. (11) gives for it and the
+        pool's depth (pool level less the reservoir floor)."""
+        speeds = [np.hypot(a['water'].get('u'), a['water'].get('v'))
+                  if 'water' in a and a['water'].get_number_of_particles()
+                  else np.zeros(1) for a in arrays]
+        k = int(np.argmax([s.max() for s in speeds]))
+        u_max = float(speeds[k].max())
+        g = self.geometry
+        depth = float(g.pool_level - g.reservoir_floor)
+        c0 = self.scheme.c0_water
+        return dict(u_max=u_max, t=float(times[k]), c0_water=c0,
+                    mach=u_max/c0, depth=depth,
+                    c0_eq11=reference_sound_speed(u_max, depth,
+                                                  g=abs(self.scheme.gy)))
 
     def case_results(self, arrays, times, window):
         """The case's probe values (a dict merged into results.json)."""

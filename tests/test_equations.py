@@ -26,7 +26,7 @@ from pysph.tools.sph_evaluator import SPHEvaluator
 from sphreaer_pysph.boundaries import (
     WallDensityRelaxation, WallPressureFromFluid, WallTaitEOS,
 )
-from sphreaer_pysph.eos import TaitEOSBackground
+from sphreaer_pysph.eos import TaitEOSBackground, reference_sound_speed
 from sphreaer_pysph.momentum import (
     BodyForce, Cohesion, ContinuityEquation, DensityDiffusion,
     FickianShifting, MonaghanArtificialViscosity, PressureGradientSinglePhase,
@@ -490,6 +490,19 @@ def _density_after_a_dip_and_back(state, eos):
         wall.rho[:] += -0.5 if step < 10 else 0.5     # dt * arho
         ev.evaluate(t=0.0, dt=1e-5)
     return get(wall, 'rho')
+
+
+def test_reference_sound_speed_eq_11():
+    """Eq. (11), c0 = 10 max(U_max, sqrt(g L)): the speed wins in a fast
+    shallow flow, the depth's wave speed in a slow deep one; a negative
+    or infinite input is refused."""
+    assert reference_sound_speed(3.5, 0.3) == pytest.approx(35.0)
+    assert reference_sound_speed(0.5, 0.9, g=10.0) == pytest.approx(30.0)
+    assert reference_sound_speed(0.0, 0.0) == 0.0
+    for bad in (dict(u_max=-1.0, depth=0.3), dict(u_max=1.0, depth=np.inf),
+                dict(u_max=np.nan, depth=0.3)):
+        with pytest.raises(ValueError):
+            reference_sound_speed(**bad)
 
 
 def test_pysph_wall_eos_ratchets_the_density(state):

@@ -61,7 +61,7 @@ def sphreaer(*args, timeout=900):
     # PySPH's space-filling-curve searches segfault on these scenes
     ('cheng_spillway', ['--nnps', 'sfc'], '--nnps'),
     ('chanson_chute', ['--nnps', 'strat_sfc'], '--nnps'),
-    # a GPU search on the CPU: PySPH's own setup fails with a NameError
+    # a GPU search on the CPU: PySPH's own setup fails (UnboundLocalError)
     ('cheng_spillway', ['--nnps', 'gpu_octree'], 'gpu_octree'),
     # the walls, buffers and probes are sized for the paper's kernel
     ('cheng_spillway', ['--kernel', 'QuinticSpline'], 'WendlandQuintic'),
@@ -672,6 +672,30 @@ def test_continue_of_a_blown_up_run_is_refused(cheng_run, tmp_path):
     lines = [l for l in proc.stderr.strip().splitlines() if l]
     assert len(lines) == 1 and 'blow-up dump of step %d' % step in \
         lines[0], proc.stderr
+
+
+def test_mach_number_of_eq_11(cheng_run):
+    """results.json's ``mach``: the water's largest speed over the run's
+    outputs, recomputed here from the files, against Table 3's c0 = 35
+    m/s. Eq. (11)'s bound (Mach <= 0.1) holds for the warm-started flow
+    of these 6 ms (measured 3.25 m/s at 3 ms, Mach 0.093), not for the
+    developed one (4.2-4.3 m/s at dp = 0.006, docs/theory.md), which this
+    test does not reach."""
+    res = json.loads((cheng_run/'results.json').read_text())
+    mach = res['mach']
+    files = get_files(str(cheng_run))
+    top = [(np.hypot(w.get('u'), w.get('v')).max(), d['solver_data']['t'])
+           for d in map(load, files) for w in [d['arrays']['water']]]
+    u_max, t = max(top)
+    assert mach['u_max'] == pytest.approx(u_max, rel=1e-12)
+    assert mach['t'] == pytest.approx(t)
+    assert mach['c0_water'] == 35.0
+    assert mach['mach'] == pytest.approx(u_max/35.0, rel=1e-12)
+    assert 1.0 < u_max and mach['mach'] <= 0.1
+    # the pool over the reservoir floor: Table 3's tank at the hc reading
+    assert mach['depth'] == pytest.approx(0.3, abs=0.02)
+    assert mach['c0_eq11'] == pytest.approx(
+        10*max(u_max, np.sqrt(9.8*mach['depth'])), rel=1e-12)
 
 
 def test_restart_at_another_dp_is_refused(cheng_run, tmp_path):
