@@ -299,6 +299,29 @@ RUN_CONTROL = ('output_interval', 'openmp', 'neighbour_search',
                'warm_start', 'warm_start_film', 'reset_wall_density')
 
 
+def changed_parameters(before, now):
+    """'name old (now new)' for each parameter that differs between two
+    stored sets (:meth:`SpillwayScene.physics`). A parameter that only one
+    has (added or renamed by a later commit) cannot be compared; floats
+    compare to 1e-9, since derived ones (x_in, from a sine) may differ in
+    the last bits between machines."""
+    return ['%s %r (now %r)' % (k, before[k], now[k])
+            for k in sorted(set(before) & set(now))
+            if not _same_value(before[k], now[k])]
+
+
+def _same_value(a, b):
+    """Whether two stored parameters (JSON values) are the same: floats to
+    a relative 1e-9, lists item by item, anything else by equality."""
+    if isinstance(a, float) or isinstance(b, float):
+        return (isinstance(a, (int, float)) and isinstance(b, (int, float))
+                and not isinstance(a, bool) and not isinstance(b, bool)
+                and math.isclose(a, b, rel_tol=1e-9, abs_tol=1e-12))
+    if isinstance(a, list) and isinstance(b, list):
+        return len(a) == len(b) and all(map(_same_value, a, b))
+    return a == b
+
+
 #: PySPH neighbour searches that segfault on the spillway scenes (measured
 #: in stop 14, Cheng at dp = 0.008, in the first steps; the others ran)
 CRASHING_NNPS = ('sfc', 'strat_sfc')
@@ -626,40 +649,44 @@ class SpillwayScene(Search2D, Application):
         """Refuse a restart that the options do not fit: a restart file
         whose particles were made at another dp (their h), and a restart
         in the run's own folder (--continue) whose physics differ from
-        those its last segment recorded in flow_budget.json (a run made of
-        segments with different options is no run; to change them, restart
-        into another folder, whose results.json lists each segment's)."""
+        those that the segment it continues stored in flow_budget.json (a
+        run made of segments with different models is no run; to change
+        them, restart from the file into another folder, whose results.json
+        lists each segment's)."""
         if self.resume is None:
             return
         from pysph.solver.utils import load
         restart = self.options.restart_file
-        water = load(restart)['arrays'].get('water')
-        if water is None:
-            raise InputError('--restart-file %s: no water array, not an '
-                             'output of a spillway scene' % restart)
-        h, hdx = float(np.median(water.get('h'))), self.scheme.hdx
-        if abs(h - hdx*self.dp) > 1e-6*hdx*self.dp:
+        arrays = load(restart)['arrays']
+        # the walls are never empty; h = hdx dp on every array
+        pa = arrays.get('wall', arrays.get('water'))
+        if pa is None or pa.get_number_of_particles() == 0:
+            raise InputError('--restart-file %s: no wall or water particles, '
+                             'not an output of a spillway scene' % restart)
+        h, hdx = float(np.median(pa.get('h'))), self.scheme.hdx
+        if not abs(h - hdx*self.dp) <= 1e-6*hdx*self.dp:
             raise InputError(
                 '--restart-file %s: its particles have h = %.6g m (dp = '
                 '%.6g m at hdx = %g), not this run\'s %.6g m (--dp %g); '
                 'give the run\'s --dp' % (restart, h, h/hdx, hdx,
                                           hdx*self.dp, self.dp))
-        same_run = os.path.abspath(os.path.dirname(restart)) == \
-            os.path.abspath(self.output_dir)
-        before = (self.resume.get('segments') or [{}])[-1].get('parameters')
+        same_run = os.path.realpath(os.path.dirname(restart)) == \
+            os.path.realpath(self.output_dir)
+        step = self.resume['record']['step']
+        covering = [seg for seg in self.resume.get('segments') or []
+                    if seg.get('from_step', 0) <= step]
+        before = covering[-1].get('parameters') if covering else None
         if not same_run or before is None:   # None: recorded before stop 43
             return
-        now = self.physics()
-        changed = ['%s %r (now %r)' % (k, before.get(k), now.get(k))
-                   for k in sorted(set(before) | set(now))
-                   if before.get(k) != now.get(k)]
+        changed = changed_parameters(before, self.physics())
         if changed:
             flag = ('--continue' if self.options.continue_run else
                     '--restart-file %s' % restart)
             raise InputError(
                 '%s in %s: the run was made with %s; continue it with its '
                 'own options (flow_budget.json\'s segments hold its '
-                'commands) or restart into another folder (-d)'
+                'commands), or restart from the file into another folder '
+                '(-d NEW --restart-file FILE, the file outside NEW)'
                 % (flag, self.output_dir, ', '.join(changed)))
 
     def _create_particles(self, particle_factory, *args, **kw):
@@ -965,11 +992,20 @@ class SpillwayScene(Search2D, Application):
         folder's outputs, its Mach number against the run's c0_water (the
         paper's bound: 0.1) and the c0 that eq. (11) gives for it and the
         pool's depth (pool level less the reservoir floor)."""
-        speeds = [np.hypot(a['water'].get('u'), a['water'].get('v'))
-                  if 'water' in a and a['water'].get_number_of_particles()
-                  else np.zeros(1) for a in arrays]
-        k = int(np.argmax([s.max() for s in speeds]))
-        u_max = float(speeds[k].max())
+        # a blown-up run's last output may hold non-finite speeds (the
+        # guard's dump, docs/stability.md): the largest finite one counts
+        top = []
+        for a in arrays:
+            water = a.get('water')
+            n = 0 if water is None else water.get_number_of_particles()
+            speed = (np.hypot(water.get('u'), water.get('v')) if n else
+                     np.zeros(0))
+            speed = speed[np.isfinite(speed)]
+            top.append(speed.max() if len(speed) else -1.0)
+        k = int(np.argmax(top))
+        if top[k] < 0:      # no water in any output
+            return None
+        u_max = float(top[k])
         g = self.geometry
         depth = float(g.pool_level - g.reservoir_floor)
         c0 = self.scheme.c0_water

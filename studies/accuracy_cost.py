@@ -160,8 +160,8 @@ class ChengCost(Problem):
         'cfl0.3_shift2': dict(cfl=0.3, air_shifting=2.0),
         # eq. (11)'s c0 for the developed flow's fastest water (4.3 m/s in
         # dp0.006's outputs, Mach 0.12 at Table 3's 35 m/s; docs/theory.md
-        # reading 22): B, and the air's sound speed and so the steps, 23 %
-        # up (added in stop 43)
+        # reading 22): the air's sound speed and so the steps 23 % up, B
+        # 51 % (added in stop 43)
         'c0_eq11': dict(c0_water=43.0),
         # not a lever: the baseline from a start perturbed within its own
         # discretization (dp 0.125 % smaller: other particles, the same

@@ -540,6 +540,9 @@ def test_processor_time_of_a_record_without_it_counts_from_the_resume():
         def _command(self):
             return 'sphreaer run cheng_spillway --continue'
 
+        def physics(self):
+            return {}
+
     def resumed(record):
         rec = RunRecord.__new__(RunRecord)
         rec.app, rec.flow = App(), Flow()
@@ -721,7 +724,7 @@ def test_continue_with_other_physics_is_refused(cheng_run, tmp_path):
     shutil.copytree(str(cheng_run), str(folder))
     args = ['run', 'cheng_spillway', '--dp', '0.008', '--tf', '0.008', '-q',
             '-d', folder, '--continue']
-    proc = sphreaer(*(args + ['--output-interval', '0.001', '--theta', '0.3',
+    proc = sphreaer(*(args + ['--output-interval', '0.002', '--theta', '0.3',
                               '--alpha-air', '0.05']), timeout=120)
     assert proc.returncode == 2, proc.stderr
     lines = [l for l in proc.stderr.strip().splitlines() if l]
@@ -731,6 +734,38 @@ def test_continue_with_other_physics_is_refused(cheng_run, tmp_path):
     saved = json.loads((folder/'flow_budget.json').read_text())
     assert saved['segments'][-1]['parameters']['theta'] == 0.2
     assert 'output_interval' not in saved['segments'][-1]['parameters']
+
+
+def test_changed_parameters():
+    """What --continue compares: values of the parameters both sets have,
+    floats to 1e-9 (a derived x_in may differ in its last bits on another
+    machine), lists item by item; a parameter one set lacks (added by a
+    later commit) is not a change."""
+    from sphreaer_pysph.spillway import changed_parameters
+    before = dict(theta=0.2, x_in=-0.22597009337855337, alpha_air=None,
+                  tracer_thetas=[0.6691, 0.2], oxygen=True, old=1.0)
+    same = dict(before, x_in=-0.22597009337855337*(1 + 1e-14), new=3.0)
+    del same['old']
+    assert changed_parameters(before, same) == []
+    now = dict(before, theta=0.3, alpha_air=0.05, tracer_thetas=[0.6691],
+               oxygen=1.0)
+    assert changed_parameters(before, now) == [
+        'alpha_air None (now 0.05)', 'oxygen True (now 1.0)',
+        'theta 0.2 (now 0.3)', 'tracer_thetas [0.6691, 0.2] (now [0.6691])']
+
+
+def test_mach_of_a_blown_up_state_and_of_no_water():
+    """results.json's mach from the largest finite water speed (a blown-up
+    run's last output holds non-finite ones), None without water."""
+    from pysph.base.utils import get_particle_array
+    app = _cheng(['--dp', '0.008'])
+    water = get_particle_array(name='water', x=[0.0, 1.0, 2.0],
+                               u=[1.0, np.nan, 2.0], v=[0.0, 0.0, np.inf])
+    calm = get_particle_array(name='water', x=[0.0], u=[1.5], v=[0.0])
+    mach = app._mach([dict(water=calm), dict(water=water)], [0.1, 0.2])
+    assert (mach['u_max'], mach['t']) == (1.5, 0.1)
+    assert mach['mach'] == pytest.approx(1.5/35.0)
+    assert app._mach([dict(air=calm)], [0.1]) is None
 
 
 def test_restart_without_budget_record_is_refused(cheng_run, tmp_path):
