@@ -140,7 +140,10 @@ class ChengCost(Problem):
             ROOT, 'docs', 'validation', 'cheng_dp00799_3s.json'),
         # run by the study's command in stops 37-40 (parked between them)
         'theta_bulk': os.path.join(
-            ROOT, 'docs', 'validation', 'cheng_dp008_theta_bulk_3s.json')}
+            ROOT, 'docs', 'validation', 'cheng_dp008_theta_bulk_3s.json'),
+        # run by the study's command in stops 35-43 (parked between them)
+        'dp0.006': os.path.join(
+            ROOT, 'docs', 'validation', 'cheng_dp006_3s.json')}
     #: the baseline's own options (the levers change them)
     baseline = dict(dp=0.008, warm_start_film='viscous',
                     wall_pressure='dynamic')
