@@ -538,6 +538,37 @@ def spread_line(rows):
                 'between the two bounds, none')))
 
 
+#: the resolution pair: the finer case against the baseline (the reading
+#: pre-registered in stop 35: point by point, with the spread)
+RESOLUTION_CASES = ('dp0.006', 'dp0.008')
+
+
+def resolution_line(rows):
+    """The table's line on resolution, once RESOLUTION_CASES and
+    SPREAD_CASES have finished with water at points 2-7 (None before): the
+    finer case's DO differences from the baseline's at points 2-7 (rounded
+    to 0.01 mg/L, as printed) and the points where they exceed the
+    spread's largest difference there."""
+    by_name = dict((r['name'], r) for r in rows)
+    pairs = [[by_name.get(n) for n in names]
+             for names in (RESOLUTION_CASES, SPREAD_CASES)]
+    if any(r is None or r['failed'] or len(r.get('do', [])) != 7 or
+           any(d is None for d in r['do'][1:]) for pair in pairs
+           for r in pair):
+        return None
+    (fine, base), (perturbed, _) = pairs
+    diff = [round(a - b, 2) for a, b in zip(fine['do'][1:], base['do'][1:])]
+    spread = max(abs(round(a - b, 2)) for a, b in
+                 zip(perturbed['do'][1:], base['do'][1:]))
+    beyond = [k + 2 for k, d in enumerate(diff) if abs(d) > spread]
+    return ('Resolution (%s against %s, the reading pre-registered in stop '
+            '35): DO differences at points 2-7 %s mg/L; beyond the spread '
+            '(%.2f mg/L at most) at points %s.' % (
+                RESOLUTION_CASES + (' '.join('%+.2f' % d for d in diff),
+                                    spread,
+                                    ' '.join(map(str, beyond)) or 'none')))
+
+
 def _pct(x):
     return '-' if x is None else '%.1f %%' % (100*x)
 
@@ -564,10 +595,10 @@ def write_table(rows, path, problem):
                               "mean / worst / r'' error, flux-weighted DO "
                               "(bulk)"],
         cells)
-    line = spread_line(rows)
-    if line is not None:
-        with open(path, 'a') as f:
-            f.write('\n' + line + '\n')
+    for line in (spread_line(rows), resolution_line(rows)):
+        if line is not None:
+            with open(path, 'a') as f:
+                f.write('\n' + line + '\n')
 
 
 def plot(rows, path):

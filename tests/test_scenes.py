@@ -682,7 +682,7 @@ def test_mach_number_of_eq_11(cheng_run):
     outputs, recomputed here from the files, against Table 3's c0 = 35
     m/s. Eq. (11)'s bound (Mach <= 0.1) holds for the warm-started flow
     of these 6 ms (measured 3.25 m/s at 3 ms, Mach 0.093), not for the
-    developed one (4.2-4.3 m/s at dp = 0.006, docs/theory.md), which this
+    developed one (4.2-4.4 m/s at dp = 0.006, docs/theory.md), which this
     test does not reach."""
     res = json.loads((cheng_run/'results.json').read_text())
     mach = res['mach']

@@ -189,7 +189,10 @@ def test_spread_line_in_the_table_once_both_cases_finished(tmp_path):
                  particle_steps=1.0, steps=1, blow_up=None)
     accuracy_cost.write_table(rows + [base, perturbed],
                               str(tmp_path/'t.md'), problem)
-    assert (tmp_path/'t.md').read_text().splitlines()[-1] == line
+    lines = (tmp_path/'t.md').read_text().splitlines()
+    # the spread line, then the resolution line (the rows hold a dp0.006)
+    assert lines[-3] == line
+    assert lines[-1] == accuracy_cost.resolution_line(rows + [base, perturbed])
     # the record's own rows carry the DO at the seven points
     assert accuracy_cost.row(_Case(str(tmp_path/'dp0.006'), 'dp0.006',
                                    {}))['do'] == [
@@ -430,6 +433,45 @@ def no_parked_cases(tmp_path, monkeypatch):
     monkeypatch.setattr(study, 'borrowed', dict(
         (name, (str(tmp_path/'none.json'), str(tmp_path/'no_run')))
         for name in study.borrowed))
+
+
+def test_resolution_line(tmp_path):
+    """The resolution line: the finer case's differences from the
+    baseline at points 2-7 and the points beyond the spread's largest
+    difference; none before the three cases have finished with water
+    there."""
+    base = dict(name='dp0.008', params={}, failed=False, do=_baseline_do())
+    perturbed = dict(base, name='dp0.00799',
+                     do=[d + 0.05 for d in base['do']])
+    fine = dict(base, name='dp0.006',
+                do=base['do'][:3] + [base['do'][3] - 0.3, base['do'][4]] +
+                [base['do'][5] + 0.06, base['do'][6] + 0.051])
+    assert accuracy_cost.resolution_line([base, fine]) is None
+    assert accuracy_cost.resolution_line(
+        [base, dict(fine, failed=True), perturbed]) is None
+    dry = dict(fine, do=fine['do'][:2] + [None] + fine['do'][3:])
+    assert accuracy_cost.resolution_line([base, dry, perturbed]) is None
+    line = accuracy_cost.resolution_line([base, fine, perturbed])
+    assert line.endswith('+0.00 +0.00 -0.30 +0.00 +0.06 +0.05 mg/L; beyond '
+                         'the spread (0.05 mg/L at most) at points 4 6.'), \
+        line
+
+
+def test_resolution_of_the_committed_records(tmp_path, no_parked_cases):
+    """dp0.006 against the baseline (read in stop 43, docs/
+    accuracy_cost.md): lower DO at every point 2-7, beyond the spread at
+    each, by 0.15-0.37 mg/L; priced, not a lever (more particle-steps
+    than the baseline's, so stop 34's rule does not apply)."""
+    study = accuracy_cost.ChengCost
+    assert 'dp0.006' in study.recorded
+    rows = dict((r['name'], r) for r in
+                study(str(tmp_path/'a'), str(tmp_path/'b')).rows())
+    fine, base = rows['dp0.006'], rows['dp0.008']
+    diff = [a - b for a, b in zip(fine['do'][1:], base['do'][1:])]
+    assert all(-0.4 < d < -0.1 for d in diff), diff
+    assert fine['particle_steps'] > 2*base['particle_steps']
+    line = accuracy_cost.resolution_line(list(rows.values()))
+    assert line.endswith('at points 2 3 4 5 6 7.'), line
 
 
 def test_spread_of_the_committed_pair(tmp_path, no_parked_cases):
