@@ -23,7 +23,7 @@ ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 VALIDATION = os.path.join(ROOT, 'docs', 'validation')
 PAGE = os.path.join(VALIDATION, 'records.md')
 #: folders under docs/validation/ that hold no records
-NOT_RECORDS = ('resume', 'depth')
+NOT_RECORDS = ('resume', 'depth', 'mach')
 
 
 def record_paths():

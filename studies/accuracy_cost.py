@@ -161,11 +161,11 @@ class ChengCost(Problem):
         'delta0.1': dict(density_diffusion=0.1),
         'shift2': dict(air_shifting=2.0),
         'cfl0.3_shift2': dict(cfl=0.3, air_shifting=2.0),
-        # eq. (11)'s c0 for the developed flow's fastest water (4.3 m/s in
-        # dp0.006's outputs, Mach 0.12 at Table 3's 35 m/s; docs/theory.md
-        # reading 22): the air's sound speed and so the steps 23 % up, B
-        # 51 % (added in stop 43)
-        'c0_eq11': dict(c0_water=43.0),
+        # eq. (11)'s c0 for the developed flow's fastest water (4.36 m/s in
+        # dp0.006's outputs, Mach 0.125 at Table 3's 35 m/s; docs/theory.md
+        # reading 22): the air's sound speed and so the steps 25 % up, B
+        # 55 % (added in stop 43)
+        'c0_eq11': dict(c0_water=43.6),
         # not a lever: the baseline from a start perturbed within its own
         # discretization (dp 0.125 % smaller: other particles, the same
         # flow); its distance from the baseline is the run-to-run spread

@@ -682,7 +682,7 @@ def test_mach_number_of_eq_11(cheng_run):
     outputs, recomputed here from the files, against Table 3's c0 = 35
     m/s. Eq. (11)'s bound (Mach <= 0.1) holds for the warm-started flow
     of these 6 ms (measured 3.25 m/s at 3 ms, Mach 0.093), not for the
-    developed one (4.2-4.4 m/s at dp = 0.006, docs/theory.md), which this
+    developed one (4.36 m/s at dp = 0.006, docs/theory.md), which this
     test does not reach."""
     res = json.loads((cheng_run/'results.json').read_text())
     mach = res['mach']
@@ -752,6 +752,18 @@ def test_changed_parameters():
     assert changed_parameters(before, now) == [
         'alpha_air None (now 0.05)', 'oxygen True (now 1.0)',
         'theta 0.2 (now 0.3)', 'tracer_thetas [0.6691, 0.2] (now [0.6691])']
+
+
+def test_eq11_mach_script_is_the_report(cheng_run):
+    """scripts/eq11_mach.py, for runs recorded before results.json carried
+    ``mach``, gives the report's own numbers."""
+    sys.path.insert(0, os.path.join(ROOT, 'scripts'))
+    import eq11_mach
+    out = eq11_mach.run_mach(str(cheng_run))
+    res = json.loads((cheng_run/'results.json').read_text())
+    assert out['scene'] == 'cheng_spillway'
+    assert out['mach'] == res['mach']
+    assert len(out['files']) == len(get_files(str(cheng_run)))
 
 
 def test_mach_of_a_blown_up_state_and_of_no_water():

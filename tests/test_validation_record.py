@@ -51,13 +51,14 @@ def test_record_is_consistent(path):
 
 #: every committed record, of both scenes (not the budgets of the parked
 #: runs under docs/validation/resume/: resume points, not records; nor the
-#: DO depth profiles under docs/validation/depth/, analyses of records'
-#: run folders by scripts/do_depth_profile.py)
+#: DO depth profiles under docs/validation/depth/ and the Mach numbers
+#: under docs/validation/mach/, analyses of records' run folders by
+#: scripts/do_depth_profile.py and scripts/eq11_mach.py)
 ALL_RECORDS = sorted(
     p for p in glob.glob(os.path.join(HERE, '..', 'docs', 'validation',
                                       '**', '*.json'), recursive=True)
-    if os.sep + 'resume' + os.sep not in p and
-    os.sep + 'depth' + os.sep not in p)
+    if not any(os.sep + folder + os.sep in p
+               for folder in ('resume', 'depth', 'mach')))
 
 
 @pytest.mark.parametrize('path', ALL_RECORDS, ids=os.path.basename)
