@@ -701,6 +701,31 @@ def test_mach_number_of_eq_11(cheng_run):
         10*max(u_max, np.sqrt(9.8*mach['depth'])), rel=1e-12)
 
 
+def test_air_inflow_feeds_whole_columns(tmp_path):
+    """The air buffer's first column enters the duct at 7 ms (its
+    particles start dp/2 behind the inlet and move at q/(rows dp), 0.568
+    m/s at dp = 0.008; the next enters 14 ms later): by 9 ms the budget's
+    air mass_in is that one column, counted here from the t = 0 file's
+    air buffer, and the air array holds its particles."""
+    proc = sphreaer('run', 'cheng_spillway', '--dp', '0.008', '--tf',
+                    '0.009', '--output-interval', '0.009', '-q', '-d',
+                    tmp_path)
+    assert proc.returncode == 0, proc.stderr[-3000:]
+    res = json.loads((tmp_path/'results.json').read_text())
+    first, last = [load(f)['arrays'] for f in get_files(str(tmp_path))]
+    inlet = first['air_inlet']
+    column = np.isclose(inlet.get('x'), inlet.get('x').max())
+    rows = int(np.count_nonzero(column))
+    assert rows > 10 and len(inlet.get('x')) == 4*rows
+    air = res['budgets']['air']
+    assert air['mass_in'] == pytest.approx(rows*1.09*0.008**2, rel=1e-9)
+    assert air['closure'] == pytest.approx(0.0, abs=1e-9)
+    entered = (last['air'].get_number_of_particles() -
+               first['air'].get_number_of_particles())
+    out = air['mass_out']/(1.09*0.008**2)
+    assert entered == pytest.approx(rows - out, abs=1e-6)
+
+
 def test_restart_at_another_dp_is_refused(cheng_run, tmp_path):
     """A restart file's particles carry their spacing (h = hdx dp): a
     restart with another --dp would set the buffers, the walls' reach and
