@@ -113,27 +113,21 @@ class ChengScene(SpillwayScene):
         discharge) instead of kernel samples on it, whose flux is biased
         in the two-phase chute flow (docs/accuracy_cost.md, stop 44)."""
         g = self.geometry
-        length = 2.0*g.dc
+        length, width = 2.0*g.dc, 4*self.dp
+        # the strip's lines beside a step edge start in the step only 3 dp
+        # behind it: the cavities' water there counts
+        behind = -3.0*self.dp
         outputs = [arrays[i] for i in window]
         mean, points = [], []
-        for p in g.monitoring_points():
-            if p.anchor == 'crest':
-                origin, normal, tangent = (0.0, g.crest_elevation), \
-                    (0.0, 1.0), (1.0, 0.0)
-                start = 0.0
-            else:
-                origin, normal = g.step_edges()[p.step - 1], g.chute_normal
-                tangent = (normal[1], -normal[0])   # down the slope
-                # the strip's lines beside the edge's start in the step
-                # only 3 dp behind it: the cavities' water there counts
-                start = -3.0*self.dp
-            C, q = probes.section_do(outputs, origin, normal, tangent,
-                                     4*self.dp, length, start)
+        for st in g.stations():
+            p = st.point
+            C, q = probes.section_do(
+                outputs, st.origin, st.normal, st.tangent, width, length,
+                0.0 if p.anchor == 'crest' else behind)
             mean.append(C)
             points.append(dict(number=p.number, step=p.step, do=C,
                                discharge=q))
-        out = dict(points=points, width=4*self.dp, length=length,
-                   start=-3.0*self.dp)
+        out = dict(points=points, width=width, length=length, start=behind)
         out.update(self._do_numbers(np.array(mean)))
         return out
 
@@ -142,25 +136,19 @@ class ChengScene(SpillwayScene):
         the whole flow crossing them, weighted by the water's flux
         (:func:`probes.bulk_do`): point 1 over the vertical above the
         crest, points 2-7 over the pseudo-bottom normal from their step
-        edges, each line 2 dc long at dp/2 spacing (the flow, the air over
-        it; points in the walls weigh nothing). No depth to choose."""
+        edges (:meth:`ChengSpillway.stations`), each line 2 dc long at
+        dp/2 spacing (the flow, the air over it; points in the walls weigh
+        nothing). No depth to choose."""
         g = self.geometry
         ds = 0.5*self.dp
         s = np.arange(0.5*ds, 2.0*g.dc, ds)
-        nx, ny = g.chute_normal
         outputs = [arrays[i] for i in window]
         mean, points = [], []
-        for p in g.monitoring_points():
-            if p.anchor == 'crest':
-                px, py, tx, ty = np.zeros_like(s), g.crest_elevation + s, \
-                    1.0, 0.0
-            else:
-                px, py = g.normal_line(p.step, s)
-                tx, ty = ny, -nx        # down the slope
-            C, flux = probes.bulk_do(outputs, px, py, tx, ty)
+        for st in g.stations():
+            C, flux = probes.bulk_do(outputs, *st.line(s), *st.tangent)
             mean.append(C)
-            points.append(dict(number=p.number, step=p.step, do=C,
-                               discharge=flux*ds))
+            points.append(dict(number=st.point.number, step=st.point.step,
+                               do=C, discharge=flux*ds))
         out = dict(points=points, line_length=float(s[-1] + 0.5*ds))
         out.update(self._do_numbers(np.array(mean)))
         return out

@@ -37,44 +37,26 @@ def _kernel_flux(arrays, px, py, tx, ty, ds):
     weighted by bulk_do's flux phi u_t). bulk_do's phi u_t is the first's
     integrand over that sum, which is 1 only in an ordered fluid whose
     kernel the wall does not cut."""
-    def cat(names, props):
-        pas = [arrays[n] for n in names
-               if n in arrays and arrays[n].get_number_of_particles() > 0]
-        return [np.concatenate([pa.get(p) for pa in pas]) if pas else
-                np.zeros(0) for p in props]
-    xw, yw, hw, mw, rw, uw, vw = cat(probes.WATER_ARRAYS,
-                                     ('x', 'y', 'h', 'm', 'rho', 'u', 'v'))
-    xa, ya, ha, ma, ra = cat(probes.AIR_ARRAYS, ('x', 'y', 'h', 'm', 'rho'))
-    Vw = mw/rw
-    sw = probes.kernel_sums(px, py, xw, yw, hw,
-                            np.vstack([Vw, Vw*(uw*tx + vw*ty)]))
-    sa = probes.kernel_sums(px, py, xa, ya, ha, (ma/ra)[None])[0]
-    total = sw[0] + sa
+    s = probes.sample(arrays, px, py)
+    # sample's u_t is the water's sum V u_t W over its sum V W
+    raw = np.nan_to_num(s['water_volume']*(s['u']*tx + s['v']*ty))
     with np.errstate(invalid='ignore', divide='ignore'):
-        phi_u = np.where(total > 0, sw[1]/total, 0.0)
-    return (float(np.sum(sw[1])*ds),
-            float(np.sum(phi_u*total)/np.sum(phi_u)) if np.sum(phi_u)
-            else float('nan'))
+        phi_u = np.where(s['fluid_volume'] > 0, raw/s['fluid_volume'], 0.0)
+    return (float(np.sum(raw)*ds),
+            float(np.sum(phi_u*s['fluid_volume'])/np.sum(phi_u))
+            if np.sum(phi_u) else float('nan'))
 
 
 def station_fluxes(folder, dp, q=0.168, tank_depth=0.3, t_from=0.0):
     from pysph.solver.utils import load
-    # the scene's geometry (examples/cheng_spillway.py, make_geometry)
+    # the scene's geometry and readings (examples/cheng_spillway.py:
+    # make_geometry, bulk_do, section_do)
     g = ChengSpillway(dp=dp, q=q, tank_depth=tank_depth,
                       reservoir_length=0.15, back_wall=False)
-    stations = [p.step for p in g.monitoring_points()
-                if p.anchor != 'crest']
-    edges = g.step_edges()
-    nx, ny = g.chute_normal
-    tx, ty = ny, -nx
+    stations = g.stations()
+    chute = [st for st in stations if st.point.anchor != 'crest']
     ds = 0.5*dp
     s = np.arange(0.5*ds, 2.0*g.dc, ds)
-    # point 1's vertical over the crest, then the stations' normals:
-    # (line x, line y, tangent, the section's origin, normal and start)
-    lines = [(0.0*s, g.crest_elevation + s, 1.0, 0.0,
-              (0.0, g.crest_elevation), (0.0, 1.0), 0.0)]
-    lines += [g.normal_line(k, s) + (tx, ty, edges[k - 1], (nx, ny),
-                                     -3.0*dp) for k in stations]
     t, line, box, mass, volume, raw = [], [], [], [], [], []
     files = sorted(glob.glob(os.path.join(folder, '*_[0-9]*.hdf5')),
                    key=lambda f: int(f.rsplit('_', 1)[1].split('.')[0]))
@@ -84,30 +66,29 @@ def station_fluxes(folder, dp, q=0.168, tank_depth=0.3, t_from=0.0):
             continue
         arrays = data['arrays']
         t.append(data['solver_data']['t'])
-        line.append([probes.bulk_do([arrays], lx, ly, ux, uy)[1]*ds
-                     for lx, ly, ux, uy, _, _, _ in lines])
-        kf = [_kernel_flux(arrays, lx, ly, ux, uy, ds)
-              for lx, ly, ux, uy, _, _, _ in lines]
+        line.append([probes.bulk_do([arrays], *st.line(s), *st.tangent)[1]
+                     * ds for st in stations])
+        kf = [_kernel_flux(arrays, *st.line(s), *st.tangent, ds)
+              for st in stations]
         raw.append([a for a, _ in kf])
         volume.append([b for _, b in kf])
-        # as the scene's section reading (ChengScene.section_do)
-        box.append([probes.section_do([arrays], o, n, (ux, uy), 4*dp,
-                                      2.0*g.dc, start)[1]
-                    for _, _, ux, uy, o, n, start in lines])
+        box.append([probes.section_do(
+            [arrays], st.origin, st.normal, st.tangent, 4*dp, 2.0*g.dc,
+            0.0 if st.point.anchor == 'crest' else -3.0*dp)[1]
+            for st in stations])
         water = [arrays[n] for n in probes.WATER_ARRAYS if n in arrays]
         x = np.concatenate([pa.get('x') for pa in water])
         y = np.concatenate([pa.get('y') for pa in water])
         m = np.concatenate([pa.get('m') for pa in water])
-
-        def along(k):
-            return (x - edges[k - 1][0])*tx + (y - edges[k - 1][1])*ty
-        mass.append([m[(along(a) >= 0) & (along(b) < 0)].sum()
-                     for a, b in zip(stations[:-1], stations[1:])])
+        mass.append([m[(a.along_flow(x, y) >= 0) &
+                       (b.along_flow(x, y) < 0)].sum()
+                     for a, b in zip(chute[:-1], chute[1:])])
     if len(t) < 2:
         raise SystemExit('%s: fewer than two outputs from t = %g' % (
             folder, t_from))
     rho0 = 1000.0
-    return dict(t=(t[0], t[-1], len(t)), stations=stations,
+    return dict(t=(t[0], t[-1], len(t)),
+                stations=[st.point.step for st in chute],
                 line=np.mean(line, axis=0), box=np.mean(box, axis=0),
                 volume=np.mean(volume, axis=0), raw=np.mean(raw, axis=0),
                 storage=np.polyfit(t, np.array(mass), 1)[0]/rho0)

@@ -396,6 +396,32 @@ class MonitoringPoint:
     reason: str
 
 
+@dataclass(frozen=True)
+class Station:
+    """The line across the flow through a monitoring point, where the
+    flow's DO and discharge are read (``bulk`` and ``section`` of
+    results.json): from ``origin`` (the crest, or the point's step edge)
+    along the unit ``normal`` into the flow; ``tangent`` is the unit
+    direction of the flow across it (downstream)."""
+    point: MonitoringPoint
+    origin: tuple
+    normal: tuple
+    tangent: tuple
+
+    def line(self, distances):
+        """(x, y) of the points at ``distances`` (m) from the origin along
+        the normal."""
+        s = np.asarray(distances, dtype=float)
+        return (self.origin[0] + s*self.normal[0],
+                self.origin[1] + s*self.normal[1])
+
+    def along_flow(self, x, y):
+        """Signed distance (m) of the points (x, y) downstream of the
+        line (along ``tangent``)."""
+        return ((np.asarray(x) - self.origin[0])*self.tangent[0] +
+                (np.asarray(y) - self.origin[1])*self.tangent[1])
+
+
 class SpillwayGeometry:
     """Common part of the two scenes. Subclasses set, in ``__init__``,
     ``dp``, ``profile`` (a :class:`SolidProfile`), ``chute_start`` (the
@@ -826,6 +852,21 @@ class ChengSpillway(SpillwayGeometry):
                 raise ValueError('unknown anchor %r' % p.anchor)
             out.append(MonitoringPoint(p.number, x, y, p.anchor, p.step,
                                        offset, p.reason))
+        return out
+
+    def stations(self, path=None):
+        """The :class:`Station` of each monitoring point: point 1's is the
+        vertical over the crest, the flow across it horizontal; the
+        chute's are the pseudo-bottom normals from their step edges, the
+        flow down the slope."""
+        nx, ny = self.chute_normal
+        out = []
+        for p in self.monitoring_points(path):
+            if p.anchor == 'crest':
+                out.append(Station(p, self.crest, (0.0, 1.0), (1.0, 0.0)))
+            else:
+                out.append(Station(p, self.step_edges()[p.step - 1],
+                                   (nx, ny), (ny, -nx)))
         return out
 
     def dc_offset_scale(self, path=None):

@@ -70,7 +70,10 @@ def sample(arrays, px, py):
     """Water fraction, DO and water velocity at the points (px, py) from
     one output's ``arrays`` (a dict name -> ParticleArray). Returns a dict
     of arrays: ``phi`` (water fraction), ``C`` (NaN without DO), ``u``,
-    ``v``, ``in_water`` (phi >= 1/2)."""
+    ``v``, ``in_water`` (phi >= 1/2), and the kernel sums of the volumes
+    behind them: ``water_volume`` (sum over the water of V W) and
+    ``fluid_volume`` (over both phases: 1 in an ordered fluid whose
+    kernel no wall cuts)."""
     px, py = np.atleast_1d(px).astype(float), np.atleast_1d(py).astype(float)
 
     def gather(names, props):
@@ -106,7 +109,8 @@ def sample(arrays, px, py):
         Cp = np.where((sw[0] > 0) & (sw[4] == 0), sw[1]/sw[0], np.nan)
         u = np.where(sw[0] > 0, sw[2]/sw[0], np.nan)
         v = np.where(sw[0] > 0, sw[3]/sw[0], np.nan)
-    return dict(phi=phi, C=Cp, u=u, v=v, in_water=phi >= 0.5)
+    return dict(phi=phi, C=Cp, u=u, v=v, in_water=phi >= 0.5,
+                water_volume=sw[0], fluid_volume=total)
 
 
 def _holding_particles(arrays, names):
@@ -150,9 +154,8 @@ def section_do(outputs, origin, normal, tangent, width, length,
     ``length`` along it: a negative ``start`` reaches behind the origin,
     so that each line of the strip parallel to the section starts in the
     wall, as the section does), sum of V u_t C over the sum of V u_t, u_t
-    the
-    velocity along the unit ``tangent`` (the flow's direction, normal to
-    the line) and V = m/rho. Returns (C, the water's discharge across the
+    the velocity along the unit ``tangent`` (the flow's direction, normal
+    to the line) and V = m/rho. Returns (C, the water's discharge across the
     section per unit width averaged over the outputs, m^2/s; the box
     filter of :func:`section_discharge`, exact for a uniform flow). C is
     NaN where no water crossed, or where the water carries no DO.
@@ -192,13 +195,10 @@ def section_do(outputs, origin, normal, tangent, width, length,
 def section_discharge(arrays, x_section, width, names=WATER_ARRAYS):
     """Discharge per unit width (m^2/s) through the vertical section at
     ``x_section``: (1/width) sum of V_j u_j over the water particles within
-    width/2 of it (a box-filtered flux, exact for a uniform flow)."""
-    q = 0.0
-    for pa in _holding_particles(arrays, names):
-        near = np.abs(pa.get('x') - x_section) < 0.5*width
-        q += float(np.sum(pa.get('m')[near]/pa.get('rho')[near] *
-                          pa.get('u')[near]))
-    return q/width
+    width/2 of it (a box-filtered flux, exact for a uniform flow):
+    :func:`section_do`'s discharge across the whole vertical."""
+    return section_do([arrays], (x_section, 0.0), (0.0, 1.0), (1.0, 0.0),
+                      width, np.inf, start=-np.inf, names=names)[1]
 
 
 def water_upstream(arrays, x_section, names=WATER_ARRAYS):

@@ -521,6 +521,22 @@ def spread_reading(do, baseline_do):
     return diff, None
 
 
+def _wet_at_points_2_to_7(row):
+    """Whether the table's row ``row`` (None for a case not in it) is a
+    finished run with water at points 2-7."""
+    return (row is not None and not row['failed'] and
+            len(row.get('do', [])) == 7 and
+            all(d is not None for d in row['do'][1:]))
+
+
+def _spread(perturbed, baseline):
+    """The spread (mg/L): the largest difference between the DO at points
+    2-7 of the two runs of SPREAD_CASES, rounded to 0.01 mg/L as
+    printed."""
+    return max(abs(round(a - b, 2)) for a, b in
+               zip(perturbed['do'][1:], baseline['do'][1:]))
+
+
 def spread_line(rows):
     """The table's line on the spread, once both of SPREAD_CASES have
     finished; None before. A point 2-7 without water in either says so
@@ -558,14 +574,11 @@ def resolution_line(rows):
     by_name = dict((r['name'], r) for r in rows)
     pairs = [[by_name.get(n) for n in names]
              for names in (RESOLUTION_CASES, SPREAD_CASES)]
-    if any(r is None or r['failed'] or len(r.get('do', [])) != 7 or
-           any(d is None for d in r['do'][1:]) for pair in pairs
-           for r in pair):
+    if not all(_wet_at_points_2_to_7(r) for pair in pairs for r in pair):
         return None
     (fine, base), (perturbed, _) = pairs
     diff = [round(a - b, 2) for a, b in zip(fine['do'][1:], base['do'][1:])]
-    spread = max(abs(round(a - b, 2)) for a, b in
-                 zip(perturbed['do'][1:], base['do'][1:]))
+    spread = _spread(perturbed, base)
     beyond = [k + 2 for k, d in enumerate(diff) if abs(d) > spread]
     return ('Resolution (%s against %s, the reading pre-registered in stop '
             '35): DO differences at points 2-7 %s mg/L; beyond the spread '
@@ -621,12 +634,10 @@ def convergence_line(rows):
     :func:`convergence_reading` point by point."""
     by_name = dict((r['name'], r) for r in rows)
     cases = [by_name.get(n) for n in CONVERGENCE_CASES + SPREAD_CASES]
-    if any(r is None or r['failed'] or len(r.get('do', [])) != 7 or
-           any(d is None for d in r['do'][1:]) for r in cases):
+    if not all(_wet_at_points_2_to_7(r) for r in cases):
         return None
     runs, (perturbed, base) = cases[:3], cases[3:]
-    spread = max(abs(round(a - b, 2)) for a, b in
-                 zip(perturbed['do'][1:], base['do'][1:]))
+    spread = _spread(perturbed, base)
     reading = convergence_reading([r['do'] for r in runs],
                                   [r['params']['dp'] for r in runs], spread)
 

@@ -391,6 +391,37 @@ def test_cheng_points_match_the_geometry(cheng):
     assert not np.any(g.inside_solid([q.x for q in p], [q.y for q in p]))
 
 
+def test_cheng_stations_pass_through_their_points(cheng):
+    """Each point's station (the line where bulk and section read the
+    flow) starts at the crest or the point's step edge, runs along the
+    unit normal into the flow through the point, and the flow crosses it
+    downstream along a unit tangent normal to it."""
+    stations = cheng.stations()
+    assert [st.point for st in stations] == cheng.monitoring_points()
+    assert stations[0].origin == cheng.crest
+    assert stations[0].normal == (0.0, 1.0)
+    assert stations[0].tangent == (1.0, 0.0)
+    edges = cheng.step_edges()
+    for st in stations:
+        p = st.point
+        if p.anchor == 'step_edge':
+            assert st.origin == edges[p.step - 1]
+            assert st.normal == pytest.approx(cheng.chute_normal)
+            # down the pseudo-bottom's 1:0.75 slope
+            assert st.tangent == pytest.approx((0.6, -0.8), abs=1e-12)
+            assert np.allclose(st.line([0.0, 0.01]),
+                               cheng.normal_line(p.step, [0.0, 0.01]),
+                               rtol=0, atol=1e-15)
+        assert np.hypot(*st.normal) == pytest.approx(1.0)
+        assert np.dot(st.normal, st.tangent) == pytest.approx(0.0)
+        x, y = st.line(p.normal_offset)
+        assert (x, y) == pytest.approx((p.x, p.y), abs=1e-12)
+        assert st.along_flow(p.x, p.y) == pytest.approx(0.0, abs=1e-12)
+        # downstream is ahead of the line, upstream behind it
+        assert st.along_flow(p.x + 0.01, p.y) > 0 > st.along_flow(
+            p.x - 0.01, p.y)
+
+
 def test_cheng_points_at_the_rules_depths_for_another_q(cheng):
     """The file's offsets are fractions of dc at its rule_q (Table 2's
     printed q); dc_offset_scale re-places them at the same fractions of dc
