@@ -212,14 +212,21 @@ def last_restart_file(directory, fname):
     continue from (readable, with its budget record), or None. (The name
     is needed: without a ``.info`` file PySPH's ``get_files`` guesses it
     from the folder's name.)"""
+    return _last_restart(directory, fname)[0]
+
+
+def _last_restart(directory, fname):
+    """(:func:`last_restart_file`, the file as :func:`read_restart_file`
+    read it), or (None, None): the caller need not read it again."""
     from pysph.solver.utils import get_files
     for path in reversed(get_files(directory, fname=fname + '_')):
         try:
-            restart_record(path)
+            data = read_restart_file(path)
+            restart_record(path, data)
         except (InputError, OSError, KeyError, ValueError):
             continue      # e.g. a file cut short when the run was killed
-        return path
-    return None
+        return path, data
+    return None, None
 
 
 def later_outputs(directory, fname, step):
@@ -553,14 +560,15 @@ class SpillwayScene(Search2D, Application):
             raise InputError('--reset-wall-density resets the continuity '
                              'density of --wall-pressure dynamic; walls '
                              'extrapolated from the fluid have none')
-        if o.continue_run and o.restart_file is None:
-            o.restart_file = last_restart_file(self.output_dir,
-                                               self.fname)
         # one read for the budgets' record and the particles' dp
-        # (_check_restart_run); --continue's search above read its
-        # candidates' steps, and PySPH reads the file's arrays again
-        data = (None if o.restart_file is None else
-                read_restart_file(o.restart_file))
+        # (_check_restart_run), --continue's search included (PySPH reads
+        # the file's arrays again)
+        if o.continue_run and o.restart_file is None:
+            o.restart_file, data = _last_restart(self.output_dir,
+                                                 self.fname)
+        else:
+            data = (None if o.restart_file is None else
+                    read_restart_file(o.restart_file))
         self.resume = (None if data is None else
                        restart_record(o.restart_file, data))
         self._restart_arrays = None if data is None else data['arrays']

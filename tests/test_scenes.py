@@ -630,6 +630,33 @@ def test_continue_finds_a_copied_output(cheng_run, tmp_path):
     assert last_restart_file(str(elsewhere), 'chanson_chute') is None
 
 
+def test_continue_reads_its_restart_file_once(cheng_run, tmp_path,
+                                             monkeypatch):
+    """--continue's search reads each candidate; the one it takes is not
+    read again for the budgets and the particles' dp (a dp = 0.004 output
+    is 6.5 MB; PySPH reads it once more to restart)."""
+    from sphreaer_pysph import spillway
+    folder = tmp_path/'run'
+    folder.mkdir()
+    files = get_files(str(cheng_run))
+    for f in files[1:3] + [os.path.join(str(cheng_run), 'flow_budget.json')]:
+        (folder/os.path.basename(f)).write_bytes(open(f, 'rb').read())
+    reads = []
+    real = spillway.read_restart_file
+    monkeypatch.setattr(spillway, 'read_restart_file',
+                        lambda path: reads.append(path) or real(path))
+    from sphreaer_pysph.examples.cheng_spillway import ChengScene
+    app = ChengScene(fname='cheng_spillway')     # as the command names it
+    app.args = ['--dp', '0.008', '-d', str(folder), '--continue']
+    app._parse_command_line(force=True)
+    app._process_command_line()          # the output folder, then consume
+    assert app.options.restart_file == str(folder/os.path.basename(files[2]))
+    assert reads == [app.options.restart_file]
+    assert app.resume['record']['step'] == \
+        int(load(files[2])['solver_data']['count'])
+    app._check_restart_run()
+
+
 def test_later_outputs_skip_a_file_cut_short(cheng_run, tmp_path):
     """The outputs after a step, as the restart check counts them: a file
     cut short by a kill (which --continue skips) is not one of them."""
