@@ -114,20 +114,18 @@ class ChengScene(SpillwayScene):
         in the two-phase chute flow (docs/accuracy_cost.md, stop 44)."""
         g = self.geometry
         length, width = 2.0*g.dc, 4*self.dp
-        # the strip's lines beside a step edge start in the step only 3 dp
-        # behind it: the cavities' water there counts
-        behind = -3.0*self.dp
         outputs = [arrays[i] for i in window]
         mean, points = [], []
         for st in g.stations():
             p = st.point
             C, q = probes.section_do(
                 outputs, st.origin, st.normal, st.tangent, width, length,
-                0.0 if p.anchor == 'crest' else behind)
+                st.section_start(self.dp))
             mean.append(C)
             points.append(dict(number=p.number, step=p.step, do=C,
                                discharge=q))
-        out = dict(points=points, width=width, length=length, start=behind)
+        out = dict(points=points, width=width, length=length,
+                   start=g.stations()[-1].section_start(self.dp))  # chute
         out.update(self._do_numbers(np.array(mean)))
         return out
 

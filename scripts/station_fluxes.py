@@ -38,8 +38,10 @@ def _kernel_flux(arrays, px, py, tx, ty, ds):
     integrand over that sum, which is 1 only in an ordered fluid whose
     kernel the wall does not cut."""
     s = probes.sample(arrays, px, py)
-    # sample's u_t is the water's sum V u_t W over its sum V W
-    raw = np.nan_to_num(s['water_volume']*(s['u']*tx + s['v']*ty))
+    # sample's u_t is the water's sum V u_t W over its sum V W (NaN
+    # where no water is; a non-finite velocity stays so)
+    raw = np.where(s['water_volume'] > 0,
+                   s['water_volume']*(s['u']*tx + s['v']*ty), 0.0)
     with np.errstate(invalid='ignore', divide='ignore'):
         phi_u = np.where(s['fluid_volume'] > 0, raw/s['fluid_volume'], 0.0)
     return (float(np.sum(raw)*ds),
@@ -74,7 +76,7 @@ def station_fluxes(folder, dp, q=0.168, tank_depth=0.3, t_from=0.0):
         volume.append([b for _, b in kf])
         box.append([probes.section_do(
             [arrays], st.origin, st.normal, st.tangent, 4*dp, 2.0*g.dc,
-            0.0 if st.point.anchor == 'crest' else -3.0*dp)[1]
+            st.section_start(dp))[1]
             for st in stations])
         water = [arrays[n] for n in probes.WATER_ARRAYS if n in arrays]
         x = np.concatenate([pa.get('x') for pa in water])

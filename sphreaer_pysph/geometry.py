@@ -415,6 +415,14 @@ class Station:
         return (self.origin[0] + s*self.normal[0],
                 self.origin[1] + s*self.normal[1])
 
+    def section_start(self, dp):
+        """Where the strip of ``section`` (results.json, a box a few dp
+        wide across the line) starts along the normal: at the crest's
+        floor, and 3 dp behind a step edge, in the step, so that the
+        lines of the strip beside the edge start in the wall too and the
+        cavity's water there counts (stop 44)."""
+        return 0.0 if self.point.anchor == 'crest' else -3.0*dp
+
     def along_flow(self, x, y):
         """Signed distance (m) of the points (x, y) downstream of the
         line (along ``tangent``)."""

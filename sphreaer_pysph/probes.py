@@ -195,10 +195,16 @@ def section_do(outputs, origin, normal, tangent, width, length,
 def section_discharge(arrays, x_section, width, names=WATER_ARRAYS):
     """Discharge per unit width (m^2/s) through the vertical section at
     ``x_section``: (1/width) sum of V_j u_j over the water particles within
-    width/2 of it (a box-filtered flux, exact for a uniform flow):
-    :func:`section_do`'s discharge across the whole vertical."""
-    return section_do([arrays], (x_section, 0.0), (0.0, 1.0), (1.0, 0.0),
-                      width, np.inf, start=-np.inf, names=names)[1]
+    width/2 of it (a box-filtered flux, exact for a uniform flow).
+    :func:`section_do`'s discharge across the whole vertical, written out
+    so that it reads x and u only: a blown-up output's non-finite y or v
+    (scripts/chute_state.py reads every output) does not enter it."""
+    q = 0.0
+    for pa in _holding_particles(arrays, names):
+        near = np.abs(pa.get('x') - x_section) < 0.5*width
+        q += float(np.sum(pa.get('m')[near]/pa.get('rho')[near] *
+                          pa.get('u')[near]))
+    return q/width
 
 
 def water_upstream(arrays, x_section, names=WATER_ARRAYS):

@@ -987,6 +987,9 @@ class SpillwayScene(Search2D, Application):
             return None
         self.read_info(info_fname)
         self._saved_budget = None   # the run may have gone on since
+        # read_info's consume read a --continue run's restart file for the
+        # restart checks, which a report does not make
+        self._restart_arrays = None
         if len(self.output_files) == 0:
             return None
         # an output cut short when the run was killed (as --continue skips

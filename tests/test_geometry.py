@@ -412,6 +412,9 @@ def test_cheng_stations_pass_through_their_points(cheng):
             assert np.allclose(st.line([0.0, 0.01]),
                                cheng.normal_line(p.step, [0.0, 0.01]),
                                rtol=0, atol=1e-15)
+        # section's strip: from the crest's floor, 3 dp into a step
+        assert st.section_start(0.004) == (
+            0.0 if p.anchor == 'crest' else -0.012)
         assert np.hypot(*st.normal) == pytest.approx(1.0)
         assert np.dot(st.normal, st.tangent) == pytest.approx(0.0)
         x, y = st.line(p.normal_offset)

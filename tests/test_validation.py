@@ -3,10 +3,10 @@
 
 Opt-in (``pytest -m validation``): at the scene's default reading of
 Table 2's q (0.168 m^2/s, docs/scenes.md), 35,901 particles at dp =
-0.004, 6.9 hours of this project's 2-core machine per second of flow
-(measured in stop 38 over its first 1,000 steps, 50 ms per step on two
-threads, 493,000 steps per second of flow: docs/performance.md), so
-about 20 hours for the 3 s it runs.
+0.004, 4.7 hours of this project's idle 2-core machine per second of
+flow (measured in stop 43 over its first 5,000 steps, 34 ms per step on
+two threads, 493,000 steps per second of flow; 50 ms beside another run
+in stop 38: docs/performance.md), so about 14 hours for the 3 s it runs.
 The run goes to ``$SPHREAER_VALIDATION_DIR`` (default
 ``validation_runs/`` in the checkout) with ``--continue``, so an
 interrupted run resumes where its last output left it. Whatever it
