@@ -115,8 +115,9 @@ class ChengScene(SpillwayScene):
         g = self.geometry
         length, width = 2.0*g.dc, 4*self.dp
         outputs = [arrays[i] for i in window]
+        stations = g.stations()
         mean, points = [], []
-        for st in g.stations():
+        for st in stations:
             p = st.point
             C, q = probes.section_do(
                 outputs, st.origin, st.normal, st.tangent, width, length,
@@ -125,7 +126,7 @@ class ChengScene(SpillwayScene):
             points.append(dict(number=p.number, step=p.step, do=C,
                                discharge=q))
         out = dict(points=points, width=width, length=length,
-                   start=g.stations()[-1].section_start(self.dp))  # chute
+                   start=stations[-1].section_start(self.dp))  # chute
         out.update(self._do_numbers(np.array(mean)))
         return out
 

@@ -868,13 +868,14 @@ class ChengSpillway(SpillwayGeometry):
         chute's are the pseudo-bottom normals from their step edges, the
         flow down the slope."""
         nx, ny = self.chute_normal
+        edges = self.step_edges()
         out = []
         for p in self.monitoring_points(path):
             if p.anchor == 'crest':
                 out.append(Station(p, self.crest, (0.0, 1.0), (1.0, 0.0)))
             else:
-                out.append(Station(p, self.step_edges()[p.step - 1],
-                                   (nx, ny), (ny, -nx)))
+                out.append(Station(p, edges[p.step - 1], (nx, ny),
+                                   (ny, -nx)))
         return out
 
     def dc_offset_scale(self, path=None):
