@@ -11,7 +11,8 @@ The run goes to ``$SPHREAER_VALIDATION_DIR`` (default
 ``validation_runs/`` in the checkout) with ``--continue``, so an
 interrupted run resumes where its last output left it. Whatever it
 gives, its ``results.json`` is written to
-``docs/validation/cheng_dp004_validation.json`` *before* the asserts, and
+``docs/validation/cheng_dp004_validation.json`` *before* the asserts (a
+blow-up's too: the report of the state it stopped in, ``run_and_record``), and
 ``tests/test_validation_record.py`` then checks in CI that the record is
 consistent and that its command reproduces its parameters.
 
@@ -57,19 +58,86 @@ VALIDATION_ARGS = [
     '--tracer-thetas', '0.2,0.5431', '--openmp', '--continue']
 
 
+def run_and_record(out, record, run=subprocess.run):
+    """Run the validation case into ``out`` and copy its results.json to
+    ``record``; the run's exit status. A run that blew up writes no
+    results.json (the guard stops it, keeping the blown-up state as its
+    last output), so its report is made from that folder and recorded
+    too: the record is what the code gave, whatever it says. After any
+    other failure the record is left as it was (a results.json in ``out``
+    would be an older report's)."""
+    from sphreaer_pysph.guard import read_blow_up
+    env = dict(os.environ, OMP_WAIT_POLICY='passive')
+    cli = [sys.executable, '-m', 'sphreaer_pysph.cli']
+    status = run(cli + ['run'] + VALIDATION_ARGS + ['-d', out],
+                 env=env).returncode
+    if status != 0:
+        if read_blow_up(out) is None:
+            return status
+        run(cli + ['report', out], env=env, check=True)
+    shutil.copy(os.path.join(out, 'results.json'), record)
+    return status
+
+
 @pytest.mark.validation
 def test_paper_resolution_against_tables_4_and_5():
     out = os.environ.get('SPHREAER_VALIDATION_DIR',
                          os.path.join(ROOT, 'validation_runs', 'cheng_dp004'))
-    env = dict(os.environ, OMP_WAIT_POLICY='passive')
-    proc = subprocess.run(
-        [sys.executable, '-m', 'sphreaer_pysph.cli', 'run'] +
-        VALIDATION_ARGS + ['-d', out], env=env)
-    assert proc.returncode == 0
-    shutil.copy(os.path.join(out, 'results.json'), RECORD)
+    status = run_and_record(out, RECORD)
+    assert status == 0, (
+        'the run failed (exit status %d); where it blew up, its record, '
+        'from the report of its last state, is in %s' % (status, RECORD))
     with open(RECORD) as f:
         rec = json.load(f)
     assert abs(rec['discharge']['crest_error']) <= 0.05
     assert rec['table4']['mean_abs'] <= 0.088
     assert rec['table4']['worst_abs'] <= 0.15
     assert abs(rec['r_double_prime_error']) <= 0.06
+
+
+class _FakeRun:
+    """Stands in for ``subprocess.run`` in :func:`run_and_record`: the
+    ``run`` exits with ``status`` after writing what a run of that kind
+    leaves (results.json when it finished, the guard's blow_up.json when
+    it blew up); ``report`` writes results.json from the folder."""
+
+    def __init__(self, status, blew_up=False):
+        self.status, self.blew_up, self.calls = status, blew_up, []
+
+    def __call__(self, cmd, env=None, check=False):
+        verb, out = cmd[3], cmd[-1]
+        self.calls.append(verb)
+        if verb == 'run' and self.status == 0:
+            with open(os.path.join(out, 'results.json'), 'w') as f:
+                json.dump(dict(made_by='run'), f)
+        elif verb == 'run' and self.blew_up:
+            with open(os.path.join(out, 'blow_up.json'), 'w') as f:
+                json.dump(dict(t=1.5, step=9, cause='non-finite p'), f)
+        elif verb == 'report':
+            with open(os.path.join(out, 'results.json'), 'w') as f:
+                json.dump(dict(made_by='report'), f)
+        return subprocess.CompletedProcess(cmd, self.status if verb == 'run'
+                                           else 0)
+
+
+@pytest.mark.parametrize('status, blew_up, recorded, calls', [
+    (0, False, 'run', ['run']),
+    # a blow-up is recorded from the report of the state it left
+    (1, True, 'report', ['run', 'report']),
+    # any other failure: the record is left alone, even where an older
+    # report's results.json is in the folder
+    (1, False, None, ['run']),
+])
+def test_validation_run_is_recorded_whatever_it_gives(tmp_path, status,
+                                                      blew_up, recorded,
+                                                      calls):
+    out, record = tmp_path/'run', tmp_path/'record.json'
+    out.mkdir()
+    (out/'results.json').write_text(json.dumps(dict(made_by='older')))
+    fake = _FakeRun(status, blew_up)
+    assert run_and_record(str(out), str(record), run=fake) == status
+    assert fake.calls == calls
+    if recorded is None:
+        assert not record.exists()
+    else:
+        assert json.loads(record.read_text()) == dict(made_by=recorded)
