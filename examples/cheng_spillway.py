@@ -37,7 +37,8 @@ class ChengScene(SpillwayScene):
     #: duct that go with it; --q, --tank-depth, --air-band override them
     #: (docs/scenes.md, The two readings of Table 2's q). The paper's tank
     #: is Hs = 0.8 m deep; these give the same flow over the crest for
-    #: far fewer particles. The air band None is the scene's 1.6 dc.
+    #: far fewer particles. The air band None is the scene's larger of
+    #: 1.6 dc and dc/2 + 6 dp (SpillwayScene).
     readings = {
         # the default: its two-phase flow is steady (docs/validation.md,
         # items 9 and 12); at 'printed' the chute's film stalls (8, 10, 13)
