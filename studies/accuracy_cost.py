@@ -449,6 +449,9 @@ def row(case, theta=None, tf=None):
         r_error=res.get('r_double_prime_error'),
         # the DO at points 1-7 (mg/L, None where dry), for spread_reading
         do=[pt['do'] for pt in res.get('points', [])],
+        # and the flux-weighted readings', for section_line
+        do_bulk=[pt['do'] for pt in bulk.get('points', [])],
+        do_section=[pt['do'] for pt in section.get('points', [])],
         # only a count from t = 0 prices the whole run
         cpu_time=res.get('cpu_time') if res.get('cpu_from_step') == 0
         else None,
@@ -660,6 +663,84 @@ def convergence_line(rows):
                 ' '.join(inside) or 'none'))
 
 
+#: the particles' flux-weighted reading (``section``) of dp0.004 against
+#: the band pre-registered in stop 46 (docs/accuracy_cost.md), at t = 0.7
+#: s of its run, before it had a DO reading: dp0.006's section DO moved by
+#: what the change of ``bulk`` from dp = 0.008 to 0.006 predicts at
+#: PREDICTED_ORDERS (only dp0.006 kept the outputs a section reading
+#: needs). The dp = 0.008 bulk at the study's theta is the baseline's
+#: flow's: theta_bulk's tracer at 0.6691 (the baseline's own record
+#: predates bulk; theta_bulk's flow is the baseline's to the bit).
+SECTION_CASES = ('dp0.004', 'dp0.006', 'theta_bulk@0.6691')
+
+
+def section_band(section_mid, bulk_mid, bulk_coarse, dps):
+    """The band of the section DO at points 2-7 at the finest of ``dps``
+    (finest first): per point the (lower, upper) of section_mid +
+    predicted bulk - bulk_mid over PREDICTED_ORDERS (mg/L, unrounded);
+    the arguments are the DO at points 1-7."""
+    from sphreaer_pysph.convergence import predicted_value
+    band = []
+    for k in range(1, 7):
+        ends = [section_mid[k] + predicted_value(bulk_mid[k], bulk_coarse[k],
+                                                 dps, p) - bulk_mid[k]
+                for p in PREDICTED_ORDERS]
+        band.append((min(ends), max(ends)))
+    return band
+
+
+def _table4_and_r(do_2_to_7):
+    """(mean |error|, worst |error|, r'' error) of the DO at points 2-7
+    against Table 4's and Table 5's experiment."""
+    from sphreaer_pysph import probes
+    from sphreaer_pysph.geometry import ChengSpillway
+    err = probes.table4_errors(list(do_2_to_7))
+    r = probes.deficit_ratio(ChengSpillway.Cs, ChengSpillway.Cu,
+                             do_2_to_7[-1])
+    return err['mean_abs'], err['worst_abs'], r/probes.TABLE5_EXPERIMENT - 1
+
+
+def section_line(rows):
+    """The table's line on dp0.004's section reading, once SECTION_CASES
+    have their readings at points 2-7 (None before): the DO (rounded to
+    0.01 mg/L, as printed, before it is put against the band rounded
+    alike), the points in the band, and the errors of the DO and of the
+    band's two edges against Tables 4 and 5."""
+    by_name = dict((r['name'], r) for r in rows)
+    fine, mid, coarse = [by_name.get(n) for n in SECTION_CASES]
+
+    def wet(r, key):
+        return (r is not None and not r['failed'] and
+                len(r.get(key) or []) == 7 and
+                all(d is not None for d in r[key][1:]))
+    if not (wet(fine, 'do_section') and wet(mid, 'do_section') and
+            wet(mid, 'do_bulk') and wet(coarse, 'do_bulk')):
+        return None
+    dps = [by_name[n]['params']['dp'] for n in SECTION_CASES]
+    band = section_band(mid['do_section'], mid['do_bulk'], coarse['do_bulk'],
+                        dps)
+    do = fine['do_section'][1:]
+    inside = [str(k + 2) for k, (d, (lo, hi)) in enumerate(zip(do, band))
+              if round(lo, 2) <= round(d, 2) <= round(hi, 2)]
+    edges = [_table4_and_r([b[i] for b in band]) for i in (0, 1)]
+
+    def errors(e):
+        return 'mean %s, worst %s, r\'\' %+.1f %%' % (
+            _pct(e[0]), _pct(e[1]), 100*e[2])
+    return ("Section reading (%s; the band pre-registered in stop 46, "
+            "docs/accuracy_cost.md: %s's section DO moved by what bulk's "
+            "change from dp = %g (%s, the baseline's flow) to %g predicts at "
+            "orders %s): DO at points 2-7 %s mg/L against the band %s; in "
+            "it at points %s. Against Table 4 and Table 5: %s (the band's "
+            "lower edge: %s; upper: %s)." % (
+                SECTION_CASES[0], SECTION_CASES[1], dps[2], SECTION_CASES[2],
+                dps[1], ' to '.join('%g' % p for p in PREDICTED_ORDERS),
+                ' '.join('%.2f' % d for d in do),
+                ' '.join('%.2f-%.2f' % b for b in band),
+                ' '.join(inside) or 'none', errors(_table4_and_r(do)),
+                errors(edges[0]), errors(edges[1])))
+
+
 def _pct(x):
     return '-' if x is None else '%.1f %%' % (100*x)
 
@@ -693,7 +774,7 @@ def write_table(rows, path, problem):
                               "after its DO was seen)"],
         cells)
     for line in (spread_line(rows), resolution_line(rows),
-                 convergence_line(rows)):
+                 convergence_line(rows), section_line(rows)):
         if line is not None:
             with open(path, 'a') as f:
                 f.write('\n' + line + '\n')

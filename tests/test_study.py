@@ -722,6 +722,67 @@ def test_convergence_line():
                          'points 2 3 4 7.'), line
 
 
+def test_section_line():
+    """The section reading of dp0.004 (pre-registered in stop 46): its
+    DO at points 2-7 against dp0.006's section DO moved by what bulk's
+    change from dp = 0.008 to 0.006 predicts at orders 1 to 2, with the
+    errors against Tables 4 and 5 (computed here from the tables'
+    numbers); none before the three cases have those readings."""
+    dps = {'dp0.004': 0.004, 'dp0.006': 0.006, 'theta_bulk@0.6691': 0.008}
+
+    def case(name, bulk=(), section=()):
+        return dict(name=name, params=dict(dp=dps[name]), failed=False,
+                    do_bulk=list(bulk), do_section=list(section))
+    # bulk = f0 - a dp^p: second order at points 2-4, first at 5-7; the
+    # section DO 0.1 mg/L below bulk at dp = 0.006
+    f0 = [2.0, 3.0, 3.5, 4.0, 4.5, 5.0, 5.4]
+    order = [2, 2, 2, 2, 1, 1, 1]
+    a = [4e3 if p == 2 else 20.0 for p in order]
+
+    def bulk(d):
+        return [f - c*d**p for f, c, p in zip(f0, a, order)]
+    section6 = [b - 0.1 for b in bulk(0.006)]
+    # at the exact law's value at points 2-6 (an edge of the band: the
+    # law's own order); 0.2 mg/L above it at the toe
+    section4 = [b - 0.1 for b in bulk(0.004)]
+    section4[6] += 0.2
+    rows = [case('dp0.004', section=section4),
+            case('dp0.006', bulk(0.006), section6),
+            case('theta_bulk@0.6691', bulk(0.008))]
+    line = accuracy_cost.section_line(rows)
+    for k in range(1, 7):
+        # the other order's prediction: bulk at 0.006 plus the coarser
+        # difference times (0.006^q - 0.004^q)/(0.008^q - 0.006^q)
+        q = 3 - order[k]
+        other = bulk(0.006)[k] - 0.1 + (bulk(0.006)[k] - bulk(0.008)[k]) * \
+            (0.006**q - 0.004**q)/(0.008**q - 0.006**q)
+        lo, hi = accuracy_cost.section_band(
+            section6, bulk(0.006), bulk(0.008), (0.004, 0.006, 0.008))[k - 1]
+        exact = bulk(0.004)[k] - 0.1
+        assert (lo, hi) == pytest.approx(tuple(sorted((exact, other))),
+                                         abs=1e-12)
+    assert 'in it at points 2 3 4 5 6.' in line, line
+    experiment = [2.94, 3.40, 4.01, 4.32, 4.91, 5.31]
+    do = section4[1:]
+    mean = sum(abs(d/e - 1) for d, e in zip(do, experiment))/6
+    worst = max(abs(d/e - 1) for d, e in zip(do, experiment))
+    r = (10.48 - 1.29)/(10.48 - do[-1])/1.78 - 1
+    assert "Against Table 4 and Table 5: mean %.1f %%, worst %.1f %%, " \
+        "r'' %+.1f %% (the band's" % (100*mean, 100*worst, 100*r) in line, \
+        line
+    assert 'DO at points 2-7 %s mg/L' % ' '.join(
+        '%.2f' % d for d in do) in line, line
+    # before all three have the readings: no line
+    assert accuracy_cost.section_line(rows[1:]) is None
+    assert accuracy_cost.section_line(
+        [dict(rows[0], failed=True)] + rows[1:]) is None
+    assert accuracy_cost.section_line(
+        [rows[0], dict(rows[1], do_section=[]), rows[2]]) is None
+    assert accuracy_cost.section_line(
+        rows[:2] + [dict(rows[2], do_bulk=bulk(0.008)[:3] + [None] +
+                         bulk(0.008)[4:])]) is None
+
+
 def test_convergence_line_of_the_committed_records(tmp_path, monkeypatch):
     """From the committed records alone (not a run's folder on this
     machine): no convergence line while dp0.004 has no record (its run
