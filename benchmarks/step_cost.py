@@ -33,6 +33,17 @@ step, and one line per figure with the ratio last:
     P1 openmp-per-evaluation <...>
     P2 <openmp 2 threads speed-up over 1 thread, model>
     P1 serial-2d-search <model/stock per step, both with the 2-D search>
+
+With ``--against REV`` it times instead the model's step of this checkout
+against that of the commit REV (a git worktree of it, made and removed
+here; the children run with ``PYTHONPATH`` at each), round robin as
+above, serial and on 2 threads, and prints
+
+    against <REV> serial <this checkout / REV per step>
+    against <REV> openmp <...>
+
+(has a change made the step dearer? REV must have this script's
+``--child``, as every commit since stop 13 has).
 """
 import argparse
 import json
@@ -40,11 +51,13 @@ import os
 import statistics
 import subprocess
 import sys
+import shutil
 import tempfile
 
 import numpy as np
 
 HERE = os.path.dirname(os.path.abspath(__file__))
+ROOT = os.path.dirname(HERE)
 
 
 def block(n_target, dp=0.005):
@@ -111,23 +124,27 @@ def make_app(kind, n_target):
     return Bench(fname=name)
 
 
-def run_once(kind, n_target, steps, openmp, threads):
-    """Seconds per step of the solve loop, from a fresh process."""
+def run_once(kind, n_target, steps, openmp, threads, code=ROOT):
+    """Seconds per step of the solve loop, from a fresh process, with the
+    package and this script of the checkout at ``code``."""
     out = tempfile.mkdtemp()
     env = dict(os.environ, OMP_NUM_THREADS=str(threads),
-               OMP_WAIT_POLICY='passive')
-    cmd = [sys.executable, __file__, '--child', kind, str(n_target), '-d',
+               OMP_WAIT_POLICY='passive', PYTHONPATH=code)
+    cmd = [sys.executable, os.path.join(code, 'benchmarks', 'step_cost.py'),
+           '--child', kind, str(n_target), '-d',
            out, '--max-steps', str(steps), '--disable-output', '-q']
     if openmp:
         cmd.append('--openmp')
     if not kind.endswith('-2d'):
         cmd.append('--pysph-search')
     subprocess.run(cmd, check=True, env=env, stdout=subprocess.DEVNULL,
-                   stderr=subprocess.DEVNULL)
+                   stderr=subprocess.DEVNULL, cwd=code)
     with open(os.path.join(out, kind + '.info')) as f:
         seconds = json.load(f)['cpu_time']/steps
     with open(os.path.join(out, 'evaluations.json')) as f:
-        return seconds, json.load(f)['evaluations']/steps
+        evaluations = json.load(f)['evaluations']/steps
+    shutil.rmtree(out)
+    return seconds, evaluations
 
 
 def run_child(kind, n, args):
@@ -151,23 +168,59 @@ def round_robin(cases, n, steps, reps):
     """Each case's seconds per step and evaluations per step, timed in
     turn: every repetition runs all the cases once, so that a drift of the
     machine's speed (these are shared machines) falls on all of them alike.
+    A case is (kind, openmp, threads) or (kind, openmp, threads, code),
+    ``code`` the checkout whose package runs it (default this one).
     Returns {case: [(seconds, evaluations), ...]}."""
-    for kind, openmp, threads in cases:    # compile (cached afterwards)
-        run_once(kind, n, 2, openmp, threads)
+    for case in cases:    # compile (cached afterwards)
+        run_once(case[0], n, 2, *case[1:])
     runs = dict((case, []) for case in cases)
     for _ in range(reps):
-        for kind, openmp, threads in cases:
-            runs[kind, openmp, threads].append(
-                run_once(kind, n, steps, openmp, threads))
+        for case in cases:
+            runs[case].append(run_once(case[0], n, steps, *case[1:]))
     return runs
+
+
+def median_ratio(runs, a, b):
+    """Median over the repetitions of the ratio of case a's seconds per
+    step to case b's within each."""
+    return statistics.median(x[0]/y[0] for x, y in zip(runs[a], runs[b]))
+
+
+def against(rev, n, steps, reps):
+    """The model's step of this checkout against commit ``rev``'s."""
+    tree = tempfile.mkdtemp()
+    subprocess.run(['git', '-C', ROOT, 'worktree', 'add', '--detach', '-q',
+                    tree, rev], check=True)
+    try:
+        cases = [('model', openmp, threads, code)
+                 for openmp, threads in ((False, 1), (True, 2))
+                 for code in (tree, ROOT)]
+        runs = round_robin(cases, n, steps, reps)
+    finally:
+        subprocess.run(['git', '-C', ROOT, 'worktree', 'remove', '--force',
+                        tree], check=True)
+    for case, r in runs.items():
+        print('# model %s %s: %.3e s/step (median of %d)' % (
+            'openmp' if case[1] else 'serial',
+            rev if case[3] == tree else 'this checkout',
+            statistics.median(x[0] for x in r), reps), flush=True)
+    for openmp, threads, label in ((False, 1, 'serial'), (True, 2, 'openmp')):
+        print('against %s %s %.3f' % (rev, label, median_ratio(
+            runs, ('model', openmp, threads, ROOT),
+            ('model', openmp, threads, tree))))
 
 
 def main():
     parser = argparse.ArgumentParser(description=__doc__.split('\n')[0])
     parser.add_argument('--quick', action='store_true',
                         help='5,000 particles, 3 repetitions (< 1 min)')
+    parser.add_argument('--against', metavar='REV', default=None,
+                        help="time the model's step against that of the "
+                        'commit REV instead')
     args = parser.parse_args()
     n, steps, reps = (5000, 100, 3) if args.quick else (50000, 100, 5)
+    if args.against:
+        return against(args.against, n, steps, reps)
     labels = {(False, 1): 'serial', (True, 2): 'openmp', (True, 1): 'openmp1'}
     cases = [('model', False, 1), ('stock', False, 1), ('model', True, 2),
              ('stock', True, 2), ('model', True, 1)]
@@ -181,8 +234,7 @@ def main():
                  statistics.median(x[1] for x in r), reps), flush=True)
 
     def ratios(a, b):
-        """Median over the repetitions of the ratio within each."""
-        return statistics.median(x[0]/y[0] for x, y in zip(runs[a], runs[b]))
+        return median_ratio(runs, a, b)
 
     for openmp, threads in ((False, 1), (True, 2)):
         model, stock = ('model', openmp, threads), ('stock', openmp, threads)
