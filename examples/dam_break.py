@@ -17,7 +17,8 @@ import numpy as np
 from pysph.solver.application import Application
 
 from sphreaer_pysph import ReaerationScheme
-from sphreaer_pysph.errors import InputError
+from sphreaer_pysph.errors import (InputError, check_solver_options,
+                                   require_positive)
 from sphreaer_pysph.guard import BlowUpGuard
 from sphreaer_pysph.nnps import Search2D
 from sphreaer_pysph.particles import (hydrostatic_water_density, lattice,
@@ -69,6 +70,8 @@ class DamBreak(Search2D, Application):
         if not self.dp > 0 or self.dp > self.a/8:
             raise InputError('--dp must be in (0, %g], got %r' % (
                 self.a/8, self.dp))
+        require_positive('--T-final', self.options.T_final)
+        check_solver_options(self.options)
         self.time_scale = np.sqrt(self.a/(2*9.8))
 
     def create_scheme(self):

@@ -10,7 +10,8 @@ import numpy as np
 from pysph.solver.application import Application
 
 from sphreaer_pysph import ReaerationScheme
-from sphreaer_pysph.errors import InputError
+from sphreaer_pysph.errors import (InputError, check_solver_options,
+                                   require_positive)
 from sphreaer_pysph.guard import BlowUpGuard
 from sphreaer_pysph.nnps import Search2D
 from sphreaer_pysph.particles import (hydrostatic_water_density, lattice,
@@ -36,6 +37,8 @@ class HydrostaticTank(Search2D, Application):
         if not self.dp > 0 or self.dp > self.water_depth/4:
             raise InputError('--dp must be in (0, %g], got %r' % (
                 self.water_depth/4, self.dp))
+        require_positive('--tf-tank', self.options.tf_tank, 's')
+        check_solver_options(self.options)
 
     def create_scheme(self):
         return ReaerationScheme(water='water', air='air', solids=['wall'],

@@ -55,6 +55,16 @@ def critical_velocity(q, g=G):
     return (g*q)**(1.0/3.0)
 
 
+def _floor_above_toe(reservoir_floor, pool_level):
+    """Refuse a reservoir whose floor lies below the downstream floor
+    (y = 0, the fluid box's bottom: :meth:`SpillwayGeometry.bounds`)."""
+    if not reservoir_floor >= 0.0:
+        raise ValueError(
+            'the reservoir floor (y = %.3f m) would lie below the downstream '
+            'floor (y = 0): the tank is at most %.3f m deep'
+            % (reservoir_floor, pool_level))
+
+
 def cell_lattice(xmin, xmax, ymin, ymax, dp, origin=(0.0, 0.0)):
     """Cell-centred points of spacing ``dp`` inside [xmin, xmax] x
     [ymin, ymax]: x = ox + (i + 1/2) dp, y = oy + (j + 1/2) dp, where
@@ -650,6 +660,7 @@ class ChansonChute(SpillwayGeometry):
         zc = self.crest_elevation
         self.reservoir_floor = zc - self.weir_height
         self.pool_level = zc + self.upstream_head
+        _floor_above_toe(self.reservoir_floor, self.pool_level)
         self.y_top = self.pool_level + self.air_height
         self.x_start = -self.reservoir_length
         self.chute_start = (self.weir_length, zc)   # the weir's brink
@@ -755,6 +766,7 @@ class ChengSpillway(SpillwayGeometry):
         self.chute_start = self.tangent_point
         self.pool_level = zc + self.upstream_head
         self.reservoir_floor = self.pool_level - self.tank_depth
+        _floor_above_toe(self.reservoir_floor, self.pool_level)
         self.y_top = self.pool_level + self.air_height
 
         ds = self.dp/4.0

@@ -283,6 +283,13 @@ class ReaerationScheme(Scheme):
         self.background_pressure = (
             default_p_b if self.p_b is None else self.p_b
         )
+        if self.air_phase and \
+                self.background_pressure > self.rho0_air*self.c_air**2:
+            raise InputError(
+                'p_b = %g Pa is above rho0_air c_air^2 = %g Pa, which the '
+                'air cannot hold (docs/theory.md, reading 3: it blew up in '
+                'a few steps); lower p_b or raise c0_air'
+                % (self.background_pressure, self.rho0_air*self.c_air**2))
         self.schmidt_K = self.sigma_t if self.sigma_K is None \
             else self.sigma_K
         # Needs the time step: checked here, after the constants. The
@@ -328,6 +335,11 @@ class ReaerationScheme(Scheme):
             raise InputError('cfl must be <= 1 (eqs. 21-23: a step no '
                              'longer than the time a signal takes across '
                              'h; the paper uses 0.2), got %r' % self.cfl)
+        if self.xsph_eps > 1:
+            raise InputError('xsph_eps must be <= 1 (eq. 9: a particle moves '
+                             'with its velocity corrected by at most its '
+                             "neighbours' mean difference), got %r"
+                             % self.xsph_eps)
         if self.water_continuity not in WATER_CONTINUITY:
             raise InputError('water_continuity must be one of %s, got %r' % (
                 WATER_CONTINUITY, self.water_continuity))
@@ -335,9 +347,9 @@ class ReaerationScheme(Scheme):
             raise InputError('wall_pressure must be one of %s, got %r' % (
                 WALL_PRESSURES, self.wall_pressure))
         if self.wall_relaxation is not None:
-            if not self.wall_relaxation > 0:
-                raise InputError('wall_relaxation must be > 0 (s), got %r'
-                                 % self.wall_relaxation)
+            if not 0 < self.wall_relaxation < inf:
+                raise InputError('wall_relaxation must be > 0 and finite '
+                                 '(s), got %r' % self.wall_relaxation)
             if self.wall_pressure != 'dynamic':
                 raise InputError('wall_relaxation relaxes the continuity '
                                  "density of wall_pressure 'dynamic'; walls "

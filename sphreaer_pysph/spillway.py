@@ -43,7 +43,7 @@ from pysph.solver.tools import Tool
 
 from .budget import SourceIntegral
 from .eos import reference_sound_speed
-from .errors import InputError
+from .errors import InputError, check_solver_options, require_positive
 from .geometry import cell_lattice, duct_lid
 from .guard import BlowUpGuard, read_blow_up
 from .inflow import FlowBoundaries
@@ -457,23 +457,19 @@ class SpillwayScene(Search2D, Application):
                 'the spillway scenes run on the CPU only (serial, --openmp, '
                 'mpirun): their inflow, outlets and budgets are not ported '
                 'to --opencl/--cuda (docs/scenes.md)')
-        if not (o.q is not None and o.q > 0):
-            raise InputError('--q must be > 0 (m^2/s), got %r' % o.q)
-        if not (o.dp is not None and o.dp > 0):
-            raise InputError('--dp must be > 0 (m), got %r' % o.dp)
-        if not (o.tank_depth is not None and o.tank_depth > 0):
-            raise InputError('--tank-depth must be > 0, got %r'
-                             % o.tank_depth)
+        require_positive('--q', o.q, 'm^2/s')
+        require_positive('--dp', o.dp, 'm')
+        require_positive('--tank-depth', o.tank_depth, 'm')
         # the outflow (outlet_columns dp before the floor's end) at least
         # 2 dp past the toe, so that the chute and the toe's probe are in
         # the fluid, not in the outlet buffers
         least_floor = (self.outlet_columns + 2)*o.dp
         if o.downstream_length is not None and \
-                not o.downstream_length >= least_floor - 1e-12:
+                not least_floor - 1e-12 <= o.downstream_length < float('inf'):
             raise InputError(
                 '--downstream-length must be >= %g m at dp = %g m (the '
                 'outflow, %d dp before the floor\'s end, at least 2 dp past '
-                'the toe), got %r' % (least_floor, o.dp, self.outlet_columns,
+                'the toe) and finite, got %r' % (least_floor, o.dp, self.outlet_columns,
                                      o.downstream_length))
         extra = ({} if o.downstream_length is None else
                  dict(downstream_length=o.downstream_length))
@@ -494,6 +490,13 @@ class SpillwayScene(Search2D, Application):
         least = 0.5*dc + 3*o.dp
         self.air_band = (max(self.default_air_band*dc, 0.5*dc + 6*o.dp)
                          if o.air_band is None else o.air_band)
+        if o.warm_start and o.warm_start_film == 'viscous' and \
+                not self.scheme.alpha > 0:
+            raise InputError(
+                '--warm-start-film viscous needs --alpha > 0: its film is '
+                'the laminar film of the artificial viscosity, none at '
+                'alpha = 0 (docs/scenes.md, Warm start); use '
+                '--warm-start-film skimming or --no-warm-start')
         if o.warm_start and o.warm_start_film == 'viscous':
             # the viscous film is the flow's depth, not dc/2
             least = max(least, self.warm_start_depth() + 3*o.dp)
@@ -501,13 +504,10 @@ class SpillwayScene(Search2D, Application):
             raise InputError('--air-band must be >= %.4f m (dc/2, or the '
                              'viscous warm start\'s film, + 3 dp), got %r'
                              % (least, self.air_band))
-        if not 0 < o.output_interval < float('inf'):
-            raise InputError('--output-interval must be > 0 and finite, '
-                             'got %r' % o.output_interval)
+        require_positive('--output-interval', o.output_interval, 's')
         # PySPH's --pfreq would replace the scenes' own (no iteration-count
         # outputs: configure_scheme) and divides by it at every step
-        if getattr(o, 'freq', None) is not None and not o.freq > 0:
-            raise InputError('--pfreq must be > 0, got %r' % o.freq)
+        check_solver_options(o)
         self.dp = o.dp
         self.q = o.q
         try:
@@ -516,14 +516,13 @@ class SpillwayScene(Search2D, Application):
                                 self.buffer_length - 3*o.dp)
         except ValueError as exc:
             raise InputError('--air-band %g m: %s' % (self.air_band, exc))
-        if o.air_inflow_speed is not None and not o.air_inflow_speed >= 0:
-            raise InputError('--air-inflow-speed must be >= 0, got %r'
-                             % o.air_inflow_speed)
+        if o.air_inflow_speed is not None and \
+                not 0 <= o.air_inflow_speed < float('inf'):
+            raise InputError('--air-inflow-speed must be >= 0 and finite '
+                             '(m/s), got %r' % o.air_inflow_speed)
         self.final_time = o.final_time if o.final_time is not None \
             else self.default_tf
-        if not 0 < self.final_time < float('inf'):
-            raise InputError('--tf must be > 0 and finite (s), got %r'
-                             % self.final_time)
+        require_positive('--tf', self.final_time, 's')
         if o.average_from is not None and not \
                 0 <= o.average_from < self.final_time:
             raise InputError('--average-from must be in [0, tf = %g), got %r'

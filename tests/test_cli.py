@@ -236,11 +236,22 @@ def test_resolve():
     (['--dp', '0.2'], '--dp'),
     (['--alpha', '-0.5'], 'alpha'),
     (['--c0-water', '0'], 'c0_water'),
+    # at tf <= 0 PySPH's solver runs no step, silently; it divides by
+    # pfreq at every step
+    (['--tf-tank', '0'], '--tf-tank'),
+    (['--tf', 'nan'], '--tf'),
+    (['--pfreq', '0'], '--pfreq'),
+    (['--scene', 'dam_break', '--T-final', 'inf'], '--T-final'),
+    (['--scene', 'dam_break', '--pfreq', '-1'], '--pfreq'),
+    (['--scene', 'dam_break', '--dp', '0.1'], '--dp'),
 ])
 def test_run_rejects_bad_input_in_one_line(sphreaer, tmp_path, args, word):
     """Bad scene or scheme input: one line, exit status 2, no traceback,
     nothing compiled (it is rejected while the options are read)."""
-    proc = sphreaer('run', 'hydrostatic_tank', '-d', tmp_path/'out', *args)
+    name = 'hydrostatic_tank'
+    if args[0] == '--scene':
+        name, args = args[1], args[2:]
+    proc = sphreaer('run', name, '-d', tmp_path/'out', *args)
     assert proc.returncode == 2, proc.stderr
     lines = [l for l in proc.stderr.strip().splitlines() if l]
     assert len(lines) == 1 and word in lines[0], proc.stderr

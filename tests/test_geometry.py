@@ -482,3 +482,17 @@ def test_duct_lid(make):
     d = lid.signed_distance(xl, yl)
     assert np.all(d < 0)
     assert set(np.unique(k)) == {0, 1, 2}
+
+
+def test_reservoir_floor_not_below_the_downstream_floor():
+    """A tank deeper than its pool's height above the toe's floor (y = 0,
+    the fluid box's bottom) is refused; the paper's Hs = 0.8 m fits."""
+    cheng = ChengSpillway(dp=0.008, q=0.168, tank_depth=0.8)
+    assert cheng.reservoir_floor > 0
+    with pytest.raises(ValueError, match='below the downstream floor'):
+        ChengSpillway(dp=0.008, q=0.168,
+                      tank_depth=cheng.pool_level + 0.01)
+    chanson = ChansonChute(dp=0.008, q=0.058)
+    with pytest.raises(ValueError, match='below the downstream floor'):
+        ChansonChute(dp=0.008, q=0.058,
+                     weir_height=chanson.crest_elevation + 0.01)

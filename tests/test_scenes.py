@@ -69,6 +69,20 @@ def sphreaer(*args, timeout=900):
     # the open boundaries work on the host arrays only
     ('cheng_spillway', ['--opencl'], 'CPU only'),
     ('chanson_chute', ['--cuda'], 'CPU only'),
+    # inf passes a bare "> 0" but is no length or speed (stop 46)
+    ('cheng_spillway', ['--q', 'inf'], '--q'),
+    ('cheng_spillway', ['--tank-depth', 'inf'], '--tank-depth'),
+    ('cheng_spillway', ['--downstream-length', 'inf'], '--downstream-length'),
+    ('cheng_spillway', ['--air-inflow-speed', 'inf'], '--air-inflow-speed'),
+    ('cheng_spillway', ['--wall-relaxation', 'inf'], 'wall_relaxation'),
+    # a reservoir deeper than its pool's height above the toe's floor
+    ('cheng_spillway', ['--tank-depth', '5'], 'below the downstream floor'),
+    ('chanson_chute', ['--tank-depth', '2'], 'below the downstream floor'),
+    # the viscous warm start's film is the artificial viscosity's
+    ('cheng_spillway', ['--alpha', '0'], '--warm-start-film viscous'),
+    ('cheng_spillway', ['--xsph-eps', '1.5'], 'xsph_eps'),
+    # more background pressure than the air can hold
+    ('cheng_spillway', ['--p-b', '1e6'], 'p_b'),
 ])
 def test_bad_input_one_line_before_compiling(tmp_path, name, args, word):
     out = tmp_path/'out'
@@ -97,6 +111,12 @@ def test_unwritable_output_folder(tmp_path):
                     timeout=120)
     assert proc.returncode == 2, proc.stderr
     assert 'output folder' in proc.stderr.strip().splitlines()[-1]
+
+
+def test_alpha_zero_with_another_warm_start_is_accepted():
+    """Only the viscous film needs the artificial viscosity."""
+    for args in (['--warm-start-film', 'skimming'], ['--no-warm-start']):
+        assert _cheng(['--alpha', '0'] + args).scheme.alpha == 0.0
 
 
 def _cheng(args):

@@ -122,6 +122,14 @@ def test_paper_sound_speeds():
     (dict(D_mol=float('inf')), 'D_mol'), (dict(p_b=float('inf')), 'p_b'),
     (dict(alpha=float('nan')), 'alpha'), (dict(c0_air=float('inf')), 'c0_air'),
     (dict(cfl=1.5), 'cfl must be <= 1'),
+    # stop 46
+    (dict(xsph_eps=1.5), 'xsph_eps must be <= 1'),
+    (dict(wall_relaxation=float('inf')), 'wall_relaxation'),
+    (dict(beta=-1.0), 'beta'), (dict(sigma_K=0.0), 'sigma_K'),
+    (dict(alpha_c=-1.0), 'alpha_c'), (dict(p_b=-1.0), 'p_b'),
+    (dict(D_mol=-1.0), 'D_mol'), (dict(Cs=-1.0), 'Cs'),
+    (dict(water_continuity='x'), 'water_continuity'),
+    (dict(wall_pressure='x'), 'wall_pressure'),
 ])
 def test_bad_parameters_rejected(kw, word):
     params = dict(water='water', air='air', solids=['wall'], dim=2, dp=0.01)
@@ -224,3 +232,15 @@ def test_negative_alpha_air_is_refused():
     from sphreaer_pysph.errors import InputError
     with pytest.raises(InputError, match='alpha_air'):
         make_scheme(alpha_air=-0.1)
+
+
+def test_background_pressure_the_air_cannot_hold_is_refused():
+    """p_b above rho0_air c_air^2 (docs/theory.md, reading 3: with c_air
+    = 40 m/s, p_b = 3,500 Pa blew up in 5 steps); at the bound and below
+    it, or without the air, p_b is the user's."""
+    from sphreaer_pysph.errors import InputError
+    # 1.09*40^2 = 1,744 Pa
+    assert make_scheme(c0_air=40.0, p_b=1740.0).background_pressure == 1740.0
+    with pytest.raises(InputError, match='p_b = 1750 Pa is above'):
+        make_scheme(c0_air=40.0, p_b=1750.0)
+    assert make_scheme(air_phase=False, p_b=1e6).background_pressure == 1e6
