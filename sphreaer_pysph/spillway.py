@@ -309,6 +309,11 @@ def git_commit():
 START_COMMIT = git_commit()
 
 
+#: The most output files a spillway run may ask for (--tf over
+#: --output-interval): 10^5 files of the paper's resolution would take
+#: about 1.3 TB.
+MAX_OUTPUTS = 100000
+
 #: The results.json parameters that a continued run may change: how it
 #: is run and written, not what it computes (the warm start acts at t = 0
 #: only, --reset-wall-density at the restart itself).
@@ -523,6 +528,14 @@ class SpillwayScene(Search2D, Application):
         self.final_time = o.final_time if o.final_time is not None \
             else self.default_tf
         require_positive('--tf', self.final_time, 's')
+        # configure_scheme lists every output time: refuse a list no run
+        # could write (each output a file of the whole particle set)
+        if self.final_time/o.output_interval > MAX_OUTPUTS:
+            raise InputError(
+                '--output-interval %g s gives %.3g outputs over --tf %g s '
+                '(at most %d)' % (o.output_interval,
+                                  self.final_time/o.output_interval,
+                                  self.final_time, MAX_OUTPUTS))
         if o.average_from is not None and not \
                 0 <= o.average_from < self.final_time:
             raise InputError('--average-from must be in [0, tf = %g), got %r'

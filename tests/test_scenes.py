@@ -83,6 +83,8 @@ def sphreaer(*args, timeout=900):
     ('cheng_spillway', ['--xsph-eps', '1.5'], 'xsph_eps'),
     # more background pressure than the air can hold
     ('cheng_spillway', ['--p-b', '1e6'], 'p_b'),
+    # every output time is listed before the run
+    ('cheng_spillway', ['--output-interval', '1e-9'], '--output-interval'),
 ])
 def test_bad_input_one_line_before_compiling(tmp_path, name, args, word):
     out = tmp_path/'out'
