@@ -42,8 +42,9 @@ above, serial and on 2 threads, and prints
     against <REV> serial <this checkout / REV per step>
     against <REV> openmp <...>
 
-(has a change made the step dearer? REV must have this script's
-``--child``, as every commit since stop 13 has).
+(has a change made the step dearer? REV's copy of this script must take
+``--pysph-search`` and write evaluations.json, as every commit since
+stop 33's 9f3c313 does).
 """
 import argparse
 import json
@@ -129,7 +130,10 @@ def run_once(kind, n_target, steps, openmp, threads, code=ROOT):
     package and this script of the checkout at ``code``."""
     out = tempfile.mkdtemp()
     env = dict(os.environ, OMP_NUM_THREADS=str(threads),
-               OMP_WAIT_POLICY='passive', PYTHONPATH=code)
+               OMP_WAIT_POLICY='passive',
+               PYTHONPATH=os.pathsep.join(
+                   [code] + [p for p in os.environ.get('PYTHONPATH', '')
+                             .split(os.pathsep) if p]))
     cmd = [sys.executable, os.path.join(code, 'benchmarks', 'step_cost.py'),
            '--child', kind, str(n_target), '-d',
            out, '--max-steps', str(steps), '--disable-output', '-q']

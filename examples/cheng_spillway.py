@@ -63,7 +63,8 @@ class ChengScene(SpillwayScene):
             help="Table 2's q: 'hc' reads it as 0.168 m^2/s, the critical "
             "depth hc = 0.14 m of the paper's text, with a 0.3 m reservoir "
             "and a 0.15 m air band; 'printed' as 0.0168 m^2/s, with 0.1 m "
-            "and 1.6 dc (default: %(default)s; docs/scenes.md).")
+            "and the scene's default air band (default: %(default)s; "
+            "docs/scenes.md).")
 
     def consume_user_options(self):
         o = self.options

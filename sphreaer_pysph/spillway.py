@@ -387,7 +387,8 @@ class SpillwayScene(Search2D, Application):
                            default=None,
                            help='Depth of the air duct normal to the '
                            'pseudo-bottom (m); default the larger of %g dc '
-                           'and dc/2 + 6 dp.' % self.default_air_band)
+                           'and dc/2 + 6 dp, or the reading\'s (Cheng\'s '
+                           '--reading).' % self.default_air_band)
         group.add_argument('--tank-depth', dest='tank_depth', type=float,
                            default=self.default_tank_depth,
                            help='Depth of water in the reservoir (m).')
@@ -474,8 +475,9 @@ class SpillwayScene(Search2D, Application):
             raise InputError(
                 '--downstream-length must be >= %g m at dp = %g m (the '
                 'outflow, %d dp before the floor\'s end, at least 2 dp past '
-                'the toe) and finite, got %r' % (least_floor, o.dp, self.outlet_columns,
-                                     o.downstream_length))
+                'the toe) and finite, got %r' % (
+                    least_floor, o.dp, self.outlet_columns,
+                    o.downstream_length))
         extra = ({} if o.downstream_length is None else
                  dict(downstream_length=o.downstream_length))
         try:

@@ -720,6 +720,7 @@ def section_line(rows):
     band = section_band(mid['do_section'], mid['do_bulk'], coarse['do_bulk'],
                         dps)
     do = fine['do_section'][1:]
+    diff = [round(a - b, 2) for a, b in zip(do, mid['do_section'][1:])]
     inside = [str(k + 2) for k, (d, (lo, hi)) in enumerate(zip(do, band))
               if round(lo, 2) <= round(d, 2) <= round(hi, 2)]
     edges = [_table4_and_r([b[i] for b in band]) for i in (0, 1)]
@@ -730,12 +731,13 @@ def section_line(rows):
     return ("Section reading (%s; the band pre-registered in stop 46, "
             "docs/accuracy_cost.md: %s's section DO moved by what bulk's "
             "change from dp = %g (%s, the baseline's flow) to %g predicts at "
-            "orders %s): DO at points 2-7 %s mg/L against the band %s; in "
-            "it at points %s. Against Table 4 and Table 5: %s (the band's "
-            "lower edge: %s; upper: %s)." % (
+            "orders %s): DO at points 2-7 %s mg/L (%s from %s's) against "
+            "the band %s; in it at points %s. Against Table 4 and Table 5: "
+            "%s (the band's lower edge: %s; upper: %s)." % (
                 SECTION_CASES[0], SECTION_CASES[1], dps[2], SECTION_CASES[2],
                 dps[1], ' to '.join('%g' % p for p in PREDICTED_ORDERS),
                 ' '.join('%.2f' % d for d in do),
+                ' '.join('%+.2f' % d for d in diff), SECTION_CASES[1],
                 ' '.join('%.2f-%.2f' % b for b in band),
                 ' '.join(inside) or 'none', errors(_table4_and_r(do)),
                 errors(edges[0]), errors(edges[1])))

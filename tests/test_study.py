@@ -770,8 +770,10 @@ def test_section_line():
     assert "Against Table 4 and Table 5: mean %.1f %%, worst %.1f %%, " \
         "r'' %+.1f %% (the band's" % (100*mean, 100*worst, 100*r) in line, \
         line
-    assert 'DO at points 2-7 %s mg/L' % ' '.join(
-        '%.2f' % d for d in do) in line, line
+    assert 'DO at points 2-7 %s mg/L (%s from dp0.006\'s)' % (
+        ' '.join('%.2f' % d for d in do), ' '.join(
+            '%+.2f' % round(a - b, 2) for a, b in zip(do, section6[1:]))) \
+        in line, line
     # before all three have the readings: no line
     assert accuracy_cost.section_line(rows[1:]) is None
     assert accuracy_cost.section_line(

@@ -236,8 +236,8 @@ def test_negative_alpha_air_is_refused():
 
 def test_background_pressure_the_air_cannot_hold_is_refused():
     """p_b above rho0_air c_air^2 (docs/theory.md, reading 3: with c_air
-    = 40 m/s, p_b = 3,500 Pa blew up in 5 steps); at the bound and below
-    it, or without the air, p_b is the user's."""
+    = 40 m/s, p_b = 3,500 Pa blew up in 5 steps); below it, or
+    without the air, p_b is the user's."""
     from sphreaer_pysph.errors import InputError
     # 1.09*40^2 = 1,744 Pa
     assert make_scheme(c0_air=40.0, p_b=1740.0).background_pressure == 1740.0

@@ -64,15 +64,18 @@ def run_and_record(out, record, run=subprocess.run):
     results.json (the guard stops it, keeping the blown-up state as its
     last output), so its report is made from that folder and recorded
     too: the record is what the code gave, whatever it says. After any
-    other failure the record is left as it was (a results.json in ``out``
-    would be an older report's)."""
+    other failure (an older blow-up's record left in ``out`` included) the
+    record is left as it was (a results.json in ``out`` would be an older
+    report's)."""
     from sphreaer_pysph.guard import read_blow_up
     env = dict(os.environ, OMP_WAIT_POLICY='passive')
     cli = [sys.executable, '-m', 'sphreaer_pysph.cli']
+    before = read_blow_up(out)
     status = run(cli + ['run'] + VALIDATION_ARGS + ['-d', out],
                  env=env).returncode
     if status != 0:
-        if read_blow_up(out) is None:
+        blown = read_blow_up(out)
+        if blown is None or blown == before:
             return status
         run(cli + ['report', out], env=env, check=True)
     shutil.copy(os.path.join(out, 'results.json'), record)
@@ -101,8 +104,9 @@ class _FakeRun:
     leaves (results.json when it finished, the guard's blow_up.json when
     it blew up); ``report`` writes results.json from the folder."""
 
-    def __init__(self, status, blew_up=False):
+    def __init__(self, status, blew_up=False, step=9):
         self.status, self.blew_up, self.calls = status, blew_up, []
+        self.step = step
 
     def __call__(self, cmd, env=None, check=False):
         verb, out = cmd[3], cmd[-1]
@@ -112,7 +116,8 @@ class _FakeRun:
                 json.dump(dict(made_by='run'), f)
         elif verb == 'run' and self.blew_up:
             with open(os.path.join(out, 'blow_up.json'), 'w') as f:
-                json.dump(dict(t=1.5, step=9, cause='non-finite p'), f)
+                json.dump(dict(t=1.5, step=self.step, cause='non-finite p'),
+                          f)
         elif verb == 'report':
             with open(os.path.join(out, 'results.json'), 'w') as f:
                 json.dump(dict(made_by='report'), f)
@@ -120,20 +125,25 @@ class _FakeRun:
                                            else 0)
 
 
-@pytest.mark.parametrize('status, blew_up, recorded, calls', [
-    (0, False, 'run', ['run']),
+@pytest.mark.parametrize('status, blew_up, older, recorded, calls', [
+    (0, False, False, 'run', ['run']),
     # a blow-up is recorded from the report of the state it left
-    (1, True, 'report', ['run', 'report']),
+    (1, True, False, 'report', ['run', 'report']),
+    (1, True, True, 'report', ['run', 'report']),
     # any other failure: the record is left alone, even where an older
-    # report's results.json is in the folder
-    (1, False, None, ['run']),
+    # report's results.json, or an older blow-up's record, is in the folder
+    (1, False, False, None, ['run']),
+    (1, False, True, None, ['run']),
 ])
 def test_validation_run_is_recorded_whatever_it_gives(tmp_path, status,
-                                                      blew_up, recorded,
-                                                      calls):
+                                                      blew_up, older,
+                                                      recorded, calls):
     out, record = tmp_path/'run', tmp_path/'record.json'
     out.mkdir()
     (out/'results.json').write_text(json.dumps(dict(made_by='older')))
+    if older:
+        (out/'blow_up.json').write_text(json.dumps(dict(
+            t=0.5, step=3, cause='an earlier run')))
     fake = _FakeRun(status, blew_up)
     assert run_and_record(str(out), str(record), run=fake) == status
     assert fake.calls == calls
