@@ -524,12 +524,13 @@ def spread_reading(do, baseline_do):
     return diff, None
 
 
-def _wet_at_points_2_to_7(row):
+def _wet_at_points_2_to_7(row, key='do'):
     """Whether the table's row ``row`` (None for a case not in it) is a
-    finished run with water at points 2-7."""
+    finished run with water at points 2-7 in its reading ``key`` (``do``,
+    ``do_bulk``, ``do_section``)."""
     return (row is not None and not row['failed'] and
-            len(row.get('do', [])) == 7 and
-            all(d is not None for d in row['do'][1:]))
+            len(row.get(key) or []) == 7 and
+            all(d is not None for d in row[key][1:]))
 
 
 def _spread(perturbed, baseline):
@@ -708,11 +709,7 @@ def section_line(rows):
     band's two edges against Tables 4 and 5."""
     by_name = dict((r['name'], r) for r in rows)
     fine, mid, coarse = [by_name.get(n) for n in SECTION_CASES]
-
-    def wet(r, key):
-        return (r is not None and not r['failed'] and
-                len(r.get(key) or []) == 7 and
-                all(d is not None for d in r[key][1:]))
+    wet = _wet_at_points_2_to_7
     if not (wet(fine, 'do_section') and wet(mid, 'do_section') and
             wet(mid, 'do_bulk') and wet(coarse, 'do_bulk')):
         return None
