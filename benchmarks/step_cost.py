@@ -192,9 +192,17 @@ def median_ratio(runs, a, b):
 
 def against(rev, n, steps, reps):
     """The model's step of this checkout against commit ``rev``'s."""
+    # a REV git cannot check out is refused before any folder is made
+    if subprocess.run(['git', '-C', ROOT, 'rev-parse', '--verify', '-q',
+                       rev + '^{commit}'], capture_output=True).returncode:
+        sys.exit('step_cost: --against %s: no such commit here' % rev)
     tree = tempfile.mkdtemp()
-    subprocess.run(['git', '-C', ROOT, 'worktree', 'add', '--detach', '-q',
-                    tree, rev], check=True)
+    try:
+        subprocess.run(['git', '-C', ROOT, 'worktree', 'add', '--detach',
+                        '-q', tree, rev], check=True)
+    except subprocess.CalledProcessError:
+        os.rmdir(tree)
+        raise
     try:
         cases = [('model', openmp, threads, code)
                  for openmp, threads in ((False, 1), (True, 2))

@@ -671,7 +671,9 @@ class ChansonChute(SpillwayGeometry):
         # corner up to the flat crest: no air below the pool level
         self.water_x_end = self.corner_radius
         if self.weir_height <= r:
-            raise ValueError('weir_height must exceed corner_radius')
+            raise ValueError('the weir (%.4f m high) must be higher than its '
+                             'rounded corner (radius %.4f m)'
+                             % (self.weir_height, r))
 
         ds = self.dp/4.0
         P = []
@@ -795,7 +797,12 @@ class ChengSpillway(SpillwayGeometry):
         # quadrant up to the crest: no air below the pool level
         self.water_x_end = 0.0
         if self.reservoir_floor >= self.face_top:
-            raise ValueError('tank too shallow for the upstream quadrant')
+            raise ValueError(
+                'the tank is too shallow for the upstream quadrant: its '
+                'floor (y = %.3f m) must lie below the quadrant\'s top '
+                '(y = %.3f m): a tank deeper than %.3f m'
+                % (self.reservoir_floor, self.face_top,
+                   self.pool_level - self.face_top))
 
         # WES curve from the crest to T, arc-length steps <= dp/4
         xf = np.linspace(0.0, xT, 20001)

@@ -51,6 +51,26 @@ RESTART_PROPS = ['u0', 'v0', 'rho0', 'verlet_step', 'au', 'av', 'ax', 'ay',
                  'arho', 'aC', 'S_C', 'dt_cfl', 'dt_force']
 
 
+#: The scheme's parameters that the command line sets, each by its name
+#: with dashes (``xsph_eps``: ``--xsph-eps``; ``cfl`` is PySPH's own
+#: ``--cfl``).
+OPTION_NAMES = ('alpha', 'alpha_air', 'beta', 'xsph_eps', 'c0_water',
+                'c0_air', 'p_b', 'alpha_c', 'pressure_form',
+                'water_continuity', 'wall_pressure', 'wall_relaxation',
+                'density_diffusion', 'air_shifting', 'air_phase', 'oxygen',
+                'hydrodynamics', 'turbulent_diffusion', 'D_mol', 'Cs',
+                'theta', 'sigma_K', 'tracer_thetas')
+
+
+def option_name(name):
+    """The parameter ``name`` as an error names it: with its flag where
+    the command line sets it (the scheme is built from Python and from the
+    command line, and each reader knows one of the two names)."""
+    if name in OPTION_NAMES or name == 'cfl':
+        return '%s (--%s)' % (name, name.replace('_', '-'))
+    return name
+
+
 #: The scheme's float options for terms that the paper does not have, each
 #: off (None) by default: (name, what it sets).
 NOT_IN_THE_PAPER = (
@@ -283,13 +303,14 @@ class ReaerationScheme(Scheme):
         self.background_pressure = (
             default_p_b if self.p_b is None else self.p_b
         )
-        if self.air_phase and \
-                self.background_pressure > self.rho0_air*self.c_air**2:
+        p_air_holds = self.rho0_air*self.c_air**2
+        if self.air_phase and self.background_pressure > p_air_holds:
             raise InputError(
-                'p_b = %g Pa is above rho0_air c_air^2 = %g Pa, which the '
+                '%s = %g Pa is above rho0_air c_air^2 = %g Pa, which the '
                 'air cannot hold (docs/theory.md, reading 3: it blew up in '
                 'a few steps); lower p_b or raise c0_air'
-                % (self.background_pressure, self.rho0_air*self.c_air**2))
+                % (option_name('p_b'), self.background_pressure,
+                   p_air_holds))
         self.schmidt_K = self.sigma_t if self.sigma_K is None \
             else self.sigma_K
         # Needs the time step: checked here, after the constants. The
@@ -300,18 +321,19 @@ class ReaerationScheme(Scheme):
         if self.wall_relaxation is not None and self.hydrodynamics and \
                 self.wall_relaxation < 20.0*self.get_timestep():
             raise InputError(
-                'wall_relaxation = %g s is under 20 time steps (dt = %.3g s '
-                'at rest): the relaxation would be unstable'
-                % (self.wall_relaxation, self.get_timestep()))
+                '%s = %g s is under 20 time steps (dt = %.3g s at rest): '
+                'the relaxation would be unstable'
+                % (option_name('wall_relaxation'), self.wall_relaxation,
+                   self.get_timestep()))
         self.cohesion = (
             0.5*self.background_pressure/self.rho0_air**2
             if self.alpha_c is None else self.alpha_c
         )
 
     def validate(self):
-        """Raise InputError (a ValueError), with the parameter's name, for a
-        value that cannot give a meaningful run (before anything is
-        compiled)."""
+        """Raise InputError (a ValueError), naming the parameter and its
+        flag, for a value that cannot give a meaningful run (before
+        anything is compiled)."""
         inf = float('inf')
         positive = ['dp', 'hdx', 'rho0_water', 'rho0_air', 'c0_water',
                     'gamma_water', 'gamma_air', 'cfl', 'sigma_t']
@@ -323,40 +345,47 @@ class ReaerationScheme(Scheme):
             if (value is not None or name in positive) and \
                     not 0 < value < inf:
                 raise InputError('%s must be > 0 and finite, got %r'
-                                 % (name, value))
+                                 % (option_name(name), value))
         for name in non_negative + ['p_b', 'alpha_c', 'alpha_air',
                                     'density_diffusion', 'air_shifting']:
             value = getattr(self, name)
             if (value is not None or name in non_negative) and \
                     not 0 <= value < inf:
                 raise InputError('%s must be >= 0 and finite, got %r'
-                                 % (name, value))
+                                 % (option_name(name), value))
         if self.cfl > 1:
-            raise InputError('cfl must be <= 1 (eqs. 21-23: a step no '
+            raise InputError('%s must be <= 1 (eqs. 21-23: a step no '
                              'longer than the time a signal takes across '
-                             'h; the paper uses 0.2), got %r' % self.cfl)
+                             'h; the paper uses 0.2), got %r'
+                             % (option_name('cfl'), self.cfl))
         if self.xsph_eps > 1:
-            raise InputError('xsph_eps must be <= 1 (eq. 9: a particle moves '
+            raise InputError('%s must be <= 1 (eq. 9: a particle moves '
                              'with its velocity corrected by at most its '
                              "neighbours' mean difference), got %r"
-                             % self.xsph_eps)
+                             % (option_name('xsph_eps'), self.xsph_eps))
         if self.water_continuity not in WATER_CONTINUITY:
-            raise InputError('water_continuity must be one of %s, got %r' % (
-                WATER_CONTINUITY, self.water_continuity))
+            raise InputError('%s must be one of %s, got %r' % (
+                option_name('water_continuity'), WATER_CONTINUITY,
+                self.water_continuity))
         if self.wall_pressure not in WALL_PRESSURES:
-            raise InputError('wall_pressure must be one of %s, got %r' % (
-                WALL_PRESSURES, self.wall_pressure))
+            raise InputError('%s must be one of %s, got %r' % (
+                option_name('wall_pressure'), WALL_PRESSURES,
+                self.wall_pressure))
         if self.wall_relaxation is not None:
             if not 0 < self.wall_relaxation < inf:
-                raise InputError('wall_relaxation must be > 0 and finite '
-                                 '(s), got %r' % self.wall_relaxation)
+                raise InputError('%s must be > 0 and finite (s), got %r'
+                                 % (option_name('wall_relaxation'),
+                                    self.wall_relaxation))
             if self.wall_pressure != 'dynamic':
-                raise InputError('wall_relaxation relaxes the continuity '
-                                 "density of wall_pressure 'dynamic'; walls "
-                                 'extrapolated from the fluid have none')
+                raise InputError('%s relaxes the continuity density of '
+                                 "%s 'dynamic'; walls extrapolated from the "
+                                 'fluid have none'
+                                 % (option_name('wall_relaxation'),
+                                    option_name('wall_pressure')))
         if self.pressure_form not in PRESSURE_FORMS:
-            raise InputError('pressure_form must be one of %s, got %r' % (
-                sorted(PRESSURE_FORMS), self.pressure_form))
+            raise InputError('%s must be one of %s, got %r' % (
+                option_name('pressure_form'), sorted(PRESSURE_FORMS),
+                self.pressure_form))
         if self.dim != 2:
             raise InputError('the model is 2-D (dim=2), got dim=%r' % self.dim)
         if not (self.hydrodynamics or self.oxygen):
@@ -366,32 +395,32 @@ class ReaerationScheme(Scheme):
 
     def _validate_tracers(self):
         thetas = self.tracer_thetas
+        name = option_name('tracer_thetas')
         if thetas is None:
             thetas = ()
         try:
             thetas = tuple(float(t) for t in thetas)
         except (TypeError, ValueError):
-            raise InputError('tracer_thetas must be numbers, got %r'
-                             % (self.tracer_thetas,))
+            raise InputError('%s must be numbers, got %r'
+                             % (name, self.tracer_thetas))
         self.tracer_thetas = thetas
         if not thetas:
             return
         if not all(t >= 0 and t < float('inf') for t in thetas):
-            raise InputError('tracer_thetas must be finite and >= 0, got %r'
-                             % (thetas,))
+            raise InputError('%s must be finite and >= 0, got %r'
+                             % (name, thetas))
         if len(thetas) > MAX_TRACERS:
-            raise InputError('at most %d tracer_thetas, got %d'
-                             % (MAX_TRACERS, len(thetas)))
+            raise InputError('at most %d %s, got %d'
+                             % (MAX_TRACERS, name, len(thetas)))
         if len(set(thetas)) < len(thetas):
-            raise InputError('tracer_thetas must differ from each other (a '
-                             'repeat is the same DO twice), got %r'
-                             % (thetas,))
+            raise InputError('%s must differ from each other (a repeat is '
+                             'the same DO twice), got %r' % (name, thetas))
         if not (self.oxygen and self.hydrodynamics and self.air_phase
                 and self.air):
             raise InputError(
-                'tracer_thetas carry the DO at other thetas beside C: they '
-                'need the oxygen, the moving flow (hydrodynamics) and the '
-                'air phase, whose interface is the only place theta acts')
+                '%s carry the DO at other thetas beside C: they need the '
+                'oxygen, the moving flow (hydrodynamics) and the air phase, '
+                'whose interface is the only place theta acts' % name)
 
     # -- options ----------------------------------------------------------
     def add_user_options(self, group):
@@ -467,15 +496,8 @@ class ReaerationScheme(Scheme):
         group.set_defaults(cfl=self.cfl)
 
     def consume_user_options(self, options):
-        names = ['alpha', 'alpha_air', 'beta', 'xsph_eps', 'c0_water',
-                 'c0_air', 'p_b',
-                 'alpha_c', 'pressure_form', 'water_continuity',
-                 'wall_pressure', 'wall_relaxation', 'density_diffusion',
-                 'air_shifting', 'air_phase',
-                 'oxygen', 'hydrodynamics', 'turbulent_diffusion', 'D_mol',
-                 'Cs', 'theta', 'sigma_K', 'tracer_thetas']
         data = dict((name, self._smart_getattr(options, name))
-                    for name in names)
+                    for name in OPTION_NAMES)
         if getattr(options, 'cfl', None) is not None:
             data['cfl'] = options.cfl
         self.configure(**data)

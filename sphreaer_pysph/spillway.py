@@ -485,7 +485,9 @@ class SpillwayScene(Search2D, Application):
                                                **extra)
             self._surface = None      # of the initial pool, when needed
         except ValueError as exc:
-            raise InputError('--tank-depth %g m: %s' % (o.tank_depth, exc))
+            # the pool's head over the crest is set by q (1.5 dc)
+            raise InputError('--tank-depth %g m at --q %g m^2/s: %s'
+                             % (o.tank_depth, o.q, exc))
         dc = self.geometry.dc
         if o.dp > dc/MIN_PARTICLES_PER_DC:
             raise InputError(
@@ -592,7 +594,7 @@ class SpillwayScene(Search2D, Application):
         """The scene's :class:`geometry.SpillwayGeometry` (no back wall,
         tank_depth > 0; ``kwargs``, e.g. downstream_length, go to the
         geometry); a ValueError for an impossible one becomes an
-        InputError naming --tank-depth."""
+        InputError naming --tank-depth and --q."""
         raise NotImplementedError
 
     # -- scheme ---------------------------------------------------------------

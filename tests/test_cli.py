@@ -231,26 +231,24 @@ def test_resolve():
     assert exc.value.status == 2
 
 
-@pytest.mark.parametrize('args, word', [
-    (['--dp', '-1'], '--dp'),
-    (['--dp', '0.2'], '--dp'),
-    (['--alpha', '-0.5'], 'alpha'),
-    (['--c0-water', '0'], 'c0_water'),
+@pytest.mark.parametrize('name, args, word', [
+    ('hydrostatic_tank', ['--dp', '-1'], '--dp'),
+    ('hydrostatic_tank', ['--dp', '0.2'], '--dp'),
+    ('hydrostatic_tank', ['--alpha', '-0.5'], '--alpha'),
+    ('hydrostatic_tank', ['--c0-water', '0'], '--c0-water'),
     # at tf <= 0 PySPH's solver runs no step, silently; it divides by
     # pfreq at every step
-    (['--tf-tank', '0'], '--tf-tank'),
-    (['--tf', 'nan'], '--tf'),
-    (['--pfreq', '0'], '--pfreq'),
-    (['--scene', 'dam_break', '--T-final', 'inf'], '--T-final'),
-    (['--scene', 'dam_break', '--pfreq', '-1'], '--pfreq'),
-    (['--scene', 'dam_break', '--dp', '0.1'], '--dp'),
+    ('hydrostatic_tank', ['--tf-tank', '0'], '--tf-tank'),
+    ('hydrostatic_tank', ['--tf', 'nan'], '--tf'),
+    ('hydrostatic_tank', ['--pfreq', '0'], '--pfreq'),
+    ('dam_break', ['--T-final', 'inf'], '--T-final'),
+    ('dam_break', ['--pfreq', '-1'], '--pfreq'),
+    ('dam_break', ['--dp', '0.1'], '--dp'),
 ])
-def test_run_rejects_bad_input_in_one_line(sphreaer, tmp_path, args, word):
+def test_run_rejects_bad_input_in_one_line(sphreaer, tmp_path, name, args,
+                                           word):
     """Bad scene or scheme input: one line, exit status 2, no traceback,
     nothing compiled (it is rejected while the options are read)."""
-    name = 'hydrostatic_tank'
-    if args[0] == '--scene':
-        name, args = args[1], args[2:]
     proc = sphreaer('run', name, '-d', tmp_path/'out', *args)
     assert proc.returncode == 2, proc.stderr
     lines = [l for l in proc.stderr.strip().splitlines() if l]

@@ -31,7 +31,9 @@ def sphreaer(*args, timeout=900):
      'too coarse'),
     ('cheng_spillway', ['--dp', '-1'], '--dp'),
     ('cheng_spillway', ['--air-band', '0.01'], '--air-band'),
-    ('cheng_spillway', ['--tank-depth', '0.05'], '--tank-depth'),
+    # the head over the crest is q's: both are named
+    ('cheng_spillway', ['--tank-depth', '0.05'],
+     '--tank-depth 0.05 m at --q 0.168 m^2/s: the tank is too shallow'),
     ('cheng_spillway', ['--output-interval', '0'], '--output-interval'),
     ('cheng_spillway', ['--output-interval', 'inf'], '--output-interval'),
     ('cheng_spillway', ['--tf', '0'], '--tf'),
@@ -44,8 +46,9 @@ def sphreaer(*args, timeout=900):
     ('cheng_spillway', ['--Cs', '20'], '--Cs'),
     ('cheng_spillway', ['--Cs', '0'], '--Cs'),
     ('chanson_chute', ['--dp', '0.03'], 'too coarse'),
-    ('chanson_chute', ['--tank-depth', '0.1'], '--tank-depth'),
-    ('cheng_spillway', ['--c0-air', '-3'], 'c0_air'),
+    ('chanson_chute', ['--tank-depth', '0.1'],
+     '--tank-depth 0.1 m at --q 0.058 m^2/s: the weir (-0.0050 m high)'),
+    ('cheng_spillway', ['--c0-air', '-3'], '--c0-air'),
     ('cheng_spillway', ['--air-band', '0.6'], '--air-band'),
     ('cheng_spillway', ['--air-inflow-speed', '-1'], '--air-inflow-speed'),
     ('cheng_spillway', ['--average-from', '5'], '--average-from'),
@@ -74,15 +77,15 @@ def sphreaer(*args, timeout=900):
     ('cheng_spillway', ['--tank-depth', 'inf'], '--tank-depth'),
     ('cheng_spillway', ['--downstream-length', 'inf'], '--downstream-length'),
     ('cheng_spillway', ['--air-inflow-speed', 'inf'], '--air-inflow-speed'),
-    ('cheng_spillway', ['--wall-relaxation', 'inf'], 'wall_relaxation'),
+    ('cheng_spillway', ['--wall-relaxation', 'inf'], '--wall-relaxation'),
     # a reservoir deeper than its pool's height above the toe's floor
     ('cheng_spillway', ['--tank-depth', '5'], 'below the downstream floor'),
     ('chanson_chute', ['--tank-depth', '2'], 'below the downstream floor'),
     # the viscous warm start's film is the artificial viscosity's
     ('cheng_spillway', ['--alpha', '0'], '--warm-start-film viscous'),
-    ('cheng_spillway', ['--xsph-eps', '1.5'], 'xsph_eps'),
+    ('cheng_spillway', ['--xsph-eps', '1.5'], '--xsph-eps'),
     # more background pressure than the air can hold
-    ('cheng_spillway', ['--p-b', '1e6'], 'p_b'),
+    ('cheng_spillway', ['--p-b', '1e6'], '--p-b'),
     # every output time is listed before the run
     ('cheng_spillway', ['--output-interval', '1e-9'], '--output-interval'),
 ])

@@ -1,9 +1,11 @@
 """The scheme builds only what its switches call for (no compiling here)."""
+import argparse
+
 import pytest
 from pysph.base.utils import get_particle_array
 
 from sphreaer_pysph import ReaerationScheme
-from sphreaer_pysph.scheme import DO_PROPS
+from sphreaer_pysph.scheme import DO_PROPS, OPTION_NAMES, option_name
 
 
 def make_scheme(**kw):
@@ -121,9 +123,9 @@ def test_paper_sound_speeds():
     (dict(c0_water=float('inf')), 'c0_water'),
     (dict(D_mol=float('inf')), 'D_mol'), (dict(p_b=float('inf')), 'p_b'),
     (dict(alpha=float('nan')), 'alpha'), (dict(c0_air=float('inf')), 'c0_air'),
-    (dict(cfl=1.5), 'cfl must be <= 1'),
+    (dict(cfl=1.5), r'cfl \(--cfl\) must be <= 1'),
     # stop 46
-    (dict(xsph_eps=1.5), 'xsph_eps must be <= 1'),
+    (dict(xsph_eps=1.5), r'xsph_eps \(--xsph-eps\) must be <= 1'),
     (dict(wall_relaxation=float('inf')), 'wall_relaxation'),
     (dict(beta=-1.0), 'beta'), (dict(sigma_K=0.0), 'sigma_K'),
     (dict(alpha_c=-1.0), 'alpha_c'), (dict(p_b=-1.0), 'p_b'),
@@ -136,6 +138,25 @@ def test_bad_parameters_rejected(kw, word):
     params.update(kw)
     with pytest.raises(ValueError, match=word):
         ReaerationScheme(**params)
+
+
+def test_errors_name_the_flags_the_command_line_has():
+    """An error names a parameter with its flag: each flag that
+    option_name writes is one that add_user_options defines for that
+    parameter (cfl's is PySPH's own --cfl)."""
+    parser = argparse.ArgumentParser()
+    make_scheme().add_user_options(parser.add_argument_group('scheme'))
+    flags = {}
+    for action in parser._actions:
+        flags.setdefault(action.dest, set()).update(action.option_strings)
+    for name in OPTION_NAMES:
+        written = option_name(name)
+        assert written.startswith(name + ' (--') and written.endswith(')')
+        assert written[len(name) + 2:-1] in flags[name], (name, written)
+    assert option_name('cfl') == 'cfl (--cfl)'
+    assert option_name('rho0_water') == 'rho0_water'      # no flag
+    with pytest.raises(ValueError, match=r'c0_air \(--c0-air\)'):
+        make_scheme(c0_air=-1.0)
 
 
 def test_bad_option_rejected_by_configure():
@@ -241,6 +262,6 @@ def test_background_pressure_the_air_cannot_hold_is_refused():
     from sphreaer_pysph.errors import InputError
     # 1.09*40^2 = 1,744 Pa
     assert make_scheme(c0_air=40.0, p_b=1740.0).background_pressure == 1740.0
-    with pytest.raises(InputError, match='p_b = 1750 Pa is above'):
+    with pytest.raises(InputError, match=r'p_b \(--p-b\) = 1750 Pa is above'):
         make_scheme(c0_air=40.0, p_b=1750.0)
     assert make_scheme(air_phase=False, p_b=1e6).background_pressure == 1e6
