@@ -78,6 +78,48 @@ def test_do_conserved_without_source(tmp_path):
     assert np.abs(last.C - first.C).max() > 1e-3
 
 
+def _content_per_mass_spread(files):
+    """The most that C/rho (the DO per unit mass of water, which the
+    convection carries: FluidDOStep keeps m C/rho) fell below and rose
+    above its initial range over the outputs, in mg/L at rho = 1000, and
+    that range."""
+    first = load(files[0])['arrays']['water']
+    c0 = 1000.0*first.C/first.rho
+    under = over = 0.0
+    for f in files[1:]:
+        w = load(f)['arrays']['water']
+        c = 1000.0*w.C/w.rho
+        assert np.all(np.isfinite(c))
+        under = max(under, c0.min() - c.min())
+        over = max(over, c.max() - c0.max())
+    return under, over, c0.max() - c0.min()
+
+
+def test_do_content_per_mass_bounded_on_a_moving_flow(tmp_path):
+    """Without the source, on the moving dam break from a random C in
+    [1, 9] mg/L (2,000 steps): with the model's diffusion (reading 10's
+    turbulent diffusivity) the DO per unit mass stays within its initial
+    range (it only mixes). Eq. (16)'s exchange part alone
+    (``--no-turbulent-diffusion --D-mol 0``) is not bounded
+    (docs/theory.md reading 8: on a straining flow it is a diffusion of
+    negative sign): it leaves the range, by 1.0 % of it here (measured in
+    stop 47; the bound of 2 % was set after measuring, to catch a change
+    in kind, not of a few per cent)."""
+    args = ('--dp', '0.01', '--oxygen', '--theta', '0', '--max-steps',
+            '2000', '--pfreq', '200', '--openmp')
+    files = run_app(DamBreakDO(fname='db'), tmp_path/'model', *args)
+    assert len(files) == 11
+    under, over, spread = _content_per_mass_spread(files)
+    assert spread > 7.5
+    assert under <= 1e-12*spread and over <= 1e-12*spread, (under, over)
+    files = run_app(DamBreakDO(fname='db'), tmp_path/'exchange', *args,
+                    '--no-turbulent-diffusion', '--D-mol', '0')
+    assert np.abs(load(files[-1])['arrays']['water'].v).max() > 0.2
+    under, over, spread = _content_per_mass_spread(files)
+    assert max(under, over) > 1e-3*spread     # it does leave the range
+    assert max(under, over) < 0.02*spread, (under, over, spread)
+
+
 def test_do_bounded_with_source(tmp_path):
     """With the interfacial source on (25 times the paper's theta) over a
     whole dam-break run, C stays finite and above its initial minimum, and

@@ -420,9 +420,12 @@ def test_crest_discharge_from_storage(cheng_run):
 
 def test_cheng_do_bounded_and_phases_kept(cheng_run):
     """DO is carried as a content (m C/rho moves with the particles; the
-    integrator rescales C with the density ratio), and mixed by diffusion
-    and exchange with a maximum principle in C. So C stays within
-    [Cu, Cs] up to the density ratios of the weakly compressible water:
+    integrator rescales C with the density ratio), mixed by diffusion and
+    by eq. (16)'s exchange, and raised towards Cs by the source. The
+    exchange alone is not bounded (docs/theory.md reading 8;
+    test_oxygen.py::test_do_content_per_mass_bounded_on_a_moving_flow),
+    but with the model's diffusion C stays within [Cu, Cs] up to the
+    density ratios of the weakly compressible water:
     Cu rho_min(t)/rho_max(0) <= C <= Cs rho_max(t)/rho_min(0)."""
     files = get_files(str(cheng_run))
     # ParticleArray.get returns a view that does not own its data, and a
