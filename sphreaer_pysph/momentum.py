@@ -3,14 +3,28 @@
 PySPH already has the terms that the paper uses unchanged, and they are
 re-exported here under the paper's names:
 
-* eq. (4), continuity in the :math:`m_j/\\rho_j` form:
+* eq. (4), continuity in the :math:`m_j/\\rho_j` form,
+  :math:`d\\rho_i/dt = \\rho_i \\sum_j (m_j/\\rho_j)\\,
+  \\mathbf{u}_{ij}\\cdot\\nabla_i W_{ij}`:
   ``pysph.sph.wc.transport_velocity.ContinuityEquation``;
-* eqs. (7)-(8), Monaghan's artificial viscosity with
-  :math:`\\eta^2 = 0.01 h^2`:
+* eqs. (7)-(8), Monaghan's artificial viscosity,
+  :math:`d\\mathbf{u}_i/dt = -\\sum_j m_j \\Pi_{ij} \\nabla_i W_{ij}`
+  with :math:`\\Pi_{ij} = (-\\alpha \\bar c_{ij} \\mu_{ij} + \\beta
+  \\mu_{ij}^2)/\\bar\\rho_{ij}` where :math:`\\mathbf{u}_{ij}\\cdot
+  \\mathbf{r}_{ij} < 0` (0 otherwise), :math:`\\mu_{ij} = h
+  \\mathbf{u}_{ij}\\cdot\\mathbf{r}_{ij}/(r_{ij}^2 + \\eta^2)`,
+  :math:`\\eta^2 = 0.01 h^2` (the printed :math:`\\beta \\mu_{ij}` read
+  as :math:`\\beta\\mu_{ij}^2`, docs/theory.md):
   ``pysph.sph.basic_equations.MonaghanArtificialViscosity``;
-* eq. (9), XSPH (the correction only, the steps add it to ``u``):
-  ``pysph.sph.basic_equations.XSPHCorrectionForLeapFrog``;
-* gravity: ``pysph.sph.basic_equations.BodyForce``.
+* eq. (9), XSPH, :math:`\\hat{\\mathbf{u}}_i = \\mathbf{u}_i -
+  \\epsilon \\sum_j (m_j/\\bar\\rho_{ij})\\,\\mathbf{u}_{ij} W_{ij}`
+  (the correction only, in ``ax``; the steps add it to ``u`` when they
+  move the particles): ``pysph.sph.basic_equations.XSPHCorrectionForLeapFrog``;
+* gravity, :math:`\\mathbf{g}` in eqs. (5)-(6):
+  ``pysph.sph.basic_equations.BodyForce``.
+
+Their tests are NumPy evaluations of these formulas
+(``tests/test_equations.py::test_continuity_viscosity_xsph_timestep``).
 
 The pressure gradient across a 1000:1.09 interface and the cohesion of the
 air are written here, and two options that the paper does not have: a

@@ -524,7 +524,8 @@ class ReaerationScheme(Scheme):
     @staticmethod
     def default_kernel(dim):
         """The kernel the scheme uses unless told otherwise (the paper's
-        Wendland quintic, eq. 3)."""
+        Wendland quintic, named in Section 2 beside eq. 1; it has no
+        number of its own)."""
         from pysph.base.kernels import WendlandQuintic
         return WendlandQuintic(dim=dim)
 

@@ -557,9 +557,9 @@ class SpillwayScene(Search2D, Application):
         default = self.scheme.default_kernel(2).__class__.__name__
         if getattr(o, 'kernel', None) not in (None, default):
             # the wall's layers, the buffers' lengths and the probes'
-            # reach are the support of the paper's kernel (eq. 2)
+            # reach are the support of the paper's kernel (Section 2)
             raise InputError('--kernel %s: the spillway scenes use the '
-                             'paper\'s %s kernel (eq. 2), for whose support '
+                             'paper\'s %s kernel (Section 2), for whose support '
                              'their walls, buffers and probes are sized'
                              % (o.kernel, default))
         if o.restart_file is not None or o.continue_run:

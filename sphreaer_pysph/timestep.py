@@ -8,6 +8,10 @@ PySPH's adaptive time step (``Integrator.compute_time_step``) takes
 over all particles, so eqs. (21)-(23) are obtained by storing, per particle,
 ``dt_cfl = c_i + max_j |mu_ij|`` (the velocity of eq. 22) and
 ``dt_force = |f_i|^2`` (eq. 21), with ``cfl`` = C_CFL = 0.2 (eq. 23).
+PySPH takes the smallest h and the largest criterion separately, which is
+eq. (21)'s min_i sqrt(h_i/|f_i|) (and eq. 22's min over i) only while h is
+the same for every particle: it is here (h = hdx dp, not evolved); a
+variable h would make this step smaller than the paper's, never larger.
 """
 from pysph.sph.equation import Equation
 
