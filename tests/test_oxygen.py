@@ -180,6 +180,47 @@ def test_flat_interface_flux_is_2_1_K(tmp_path):
     assert velocity/K == pytest.approx(4.0*11.0/21.0, rel=1e-9)
 
 
+def test_frozen_interface_relaxes_as_eq_17_integrated(tmp_path):
+    """Eq. (17) in time, analytically: on the frozen interface (no
+    diffusion, no motion) K and A_t are constant, so forward Euler gives
+    each particle's deficit Cs - C times (1 - dt K A_t) per step. With K
+    from eq. (20) in NumPy and A_t from the lattice count by hand (8 and 3
+    air neighbours of 21 in the first two water rows, none below), the
+    deficit after 20 steps of the solver's own dt's matches to 1e-9; the
+    first row's dt K A_t is near C_CFL = 0.2, the source's step limit."""
+    from do_apps import FrozenInterface
+    app = FrozenInterface(fname='frozen')
+    files = run_app(app, tmp_path, '--max-steps', '20', '--pfreq', '1',
+                    '--tf', '100')
+    assert len(files) == 21
+    sch, dp = app.scheme, app.dp
+    one = dict(u=np.array([1.0]), v=np.array([0.0]),
+               h=np.array([sch.h0]), cs=np.array([sch.c0_water]))
+    K = ref_reaeration_K(dict(water=one), sch.theta, sch.schmidt_K,
+                         sch.alpha, sch.nu_water)[0][0]
+    t = np.array([load(f)['solver_data']['t'] for f in files])
+    first = load(files[0])['arrays']['water']
+    last = load(files[-1])['arrays']['water']
+    C0, C = first.C.copy(), last.C.copy()
+    x, y = last.x.copy(), last.y.copy()
+    mid = (x > 0.05) & (x < 0.15)
+    top = y.max()
+    for rows_below, n_air in ((0, 8), (1, 3), (2, 0)):
+        row = mid & (np.abs(y - (top - rows_below*dp)) < 0.25*dp)
+        assert row.sum() == round(0.1/dp)
+        KA = K*4.0*n_air/(21*dp)
+        factor = np.prod(1.0 - np.diff(t)*KA)
+        expected = sch.Cs - (sch.Cs - C0[row])*factor
+        assert C[row] == pytest.approx(expected, rel=1e-9, abs=1e-12)
+        if n_air == 8:
+            # the limit is the largest A_t's, at the strip's ends (fewer
+            # fluid neighbours): measured 0.196 here
+            assert 0.19 < np.diff(t)[-1]*KA <= 0.2
+            assert factor < 0.5      # the source did act
+        if n_air == 0:
+            assert np.array_equal(C[row], C0[row])
+
+
 def test_do_bounded_near_saturation_with_a_stiff_source(tmp_path):
     """Water 0.01 mg/L under saturation with a source 100 times the
     paper's (theta = 20): the source's step limit dt <= C_CFL/(K A_t)
