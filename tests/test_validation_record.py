@@ -12,6 +12,7 @@ import numpy as np
 import pytest
 
 from sphreaer_pysph import probes
+from sphreaer_pysph.spillway import changed_parameters
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 RECORDS = sorted(glob.glob(os.path.join(HERE, '..', 'docs', 'validation',
@@ -185,6 +186,16 @@ def test_record_command_reproduces_its_parameters(path):
         assert now[key] == pytest.approx(rec['parameters'][key]) \
             if isinstance(now[key], float) else \
             now[key] == rec['parameters'][key], key
+    # ... and every other parameter both have (cfl, air_shifting,
+    # alpha_air, downstream_length, tracer_thetas, ...: stop 47, from a
+    # review), but those given above and `openmp`, which results.json
+    # read as False for every run until stop 40 (the commands say which
+    # ran with --openmp: SpillwayScene._uses_openmp)
+    stored = dict((k, v) for k, v in rec['parameters'].items()
+                  if k not in given | {'openmp'})
+    assert changed_parameters(stored, json.loads(json.dumps(now))) == []
+    # a parameter the scene no longer reports could not be re-run
+    assert set(rec['parameters']) <= set(now)
 
 
 #: Pre-registered records that will not be committed: file name -> why
