@@ -386,10 +386,10 @@ def test_blow_up_on_one_rank_stops_every_rank(tmp_path):
 def test_cheng_scene_on_two_ranks(tmp_path, walls, extra):
     """The Cheng scene (dp = 0.008, 3 ms: warm-started water reaches the
     outlet, air leaves there) on 2 ranks against 1: the same particles per
-    array, the same water and air mass and DO content (1e-8), the mass
-    budgets of both phases closed, and the outlet particles moving along
-    the floor (v = 0), which they only do if the new ones are found among
-    the ghosts correctly. Both wall pressures: 'fluid' extrapolates on the
+    array (the outlets' too: a particle that crossed into an outlet on
+    the other rank is found there), the same water and air mass and the
+    water's DO content, and the mass budgets of both phases closed. Both
+    wall pressures: 'fluid' extrapolates on the
     ghost walls too (docs/scenes.md). The 'fluid' run has the air's
     shifting on too (one pair of runs for both, to save one of the default
     test run's longest tests), whose group of its own runs on the remote
@@ -415,7 +415,6 @@ def test_cheng_scene_on_two_ranks(tmp_path, walls, extra):
         last = load(get_files(str(d))[-1])['arrays']
         out[ranks] = (res, dict((n, (pa.get_number_of_particles(),
                                      float(np.sum(pa.m)),
-                                     pa.v.copy() if n == 'outlet' else
                                      pa.p[np.argsort(pa.gid)]
                                      if n == 'wall' else None,
                                      float(np.sum(pa.m*pa.C/pa.rho))
@@ -434,13 +433,19 @@ def test_cheng_scene_on_two_ranks(tmp_path, walls, extra):
     # missing halo) is at least 1e-4 (module docstring).
     phases = {'water': ('water', 'inlet', 'outlet'),
               'air': ('air', 'air_inlet', 'air_outlet')}
+    # (The air carries no DO: its content is compared only for the water.
+    # The outlet's v = 0 was asserted here until stop 47, but the outlets
+    # set it themselves, inflow.FlowBoundaries._follow: it could not fail.)
     for phase, names in phases.items():
         for k, rel in ((1, REL), (3, 1e-5)):
+            if phase == 'air' and k == 3:
+                assert all(a1[n][3] == a2[n][3] == 0.0 for n in names)
+                continue
             v1 = sum(a1[n][k] for n in names)
             v2 = sum(a2[n][k] for n in names)
+            assert v1 > 0.0, (phase, k)
             assert v2 == pytest.approx(v1, rel=rel, abs=1e-12), (phase, k)
     assert a1['outlet'][0] > 0 and a1['air_outlet'][0] > 0
-    assert np.all(a2['outlet'][2] == 0.0)
     # With 'fluid' the walls' pressure of both runs, wall particle by wall
     # particle: measured 0.12 Pa apart at most, 0.14 Pa with the air's
     # shifting on (range -1.1e4..2.2e4 Pa, the round-off of two runs in

@@ -798,4 +798,23 @@ def test_convergence_line_of_the_committed_records(tmp_path, monkeypatch):
         assert line is None
     else:
         assert line.startswith('Convergence (dp0.004, dp0.006, dp0.008')
+    # the branch the record will take, until then on a stand-in (stop 47,
+    # from a review): dp0.006's record as dp0.004's, its DO moved down by
+    # 0.1 mg/L, so that every point changes by more than the spread
+    with open(study.recorded['dp0.006']) as f:
+        rec = json.load(f)
+    for p in rec['points']:
+        if p.get('do') is not None:
+            p['do'] -= 0.1
+    stand_in = tmp_path/'stand_in.json'
+    stand_in.write_text(json.dumps(rec))
+    monkeypatch.setattr(study, 'borrowed', {'dp0.004': (
+        str(stand_in), str(tmp_path/'no_run'))})
+    rows = study(str(tmp_path/'c'), str(tmp_path/'d')).rows()
+    fine = [r for r in rows if r['name'] == 'dp0.004']
+    assert len(fine) == 1 and not fine[0]['failed']
+    line = accuracy_cost.convergence_line(rows)
+    assert line.startswith('Convergence (dp0.004, dp0.006, dp0.008'), line
+    for k in range(2, 8):
+        assert 'point %d -0.10' % k in line, line
         assert all('point %d ' % k in line for k in range(2, 8)), line
