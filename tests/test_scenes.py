@@ -641,6 +641,19 @@ def test_output_files_hold_the_rates_a_restart_needs(cheng_run, tmp_path):
             group['au'].attrs['stored'] = False      # as written before
     assert not app.scheme.stores_rates(
         list(load_file(str(old))['arrays'].values()))
+    # ... and a run restarts from it, re-evaluating the rates (stop 47,
+    # from a review: this branch had no run): to the end, budgets closed
+    (tmp_path/'flow_budget.json').write_bytes(
+        (cheng_run/'flow_budget.json').read_bytes())
+    out = tmp_path/'from_old'
+    proc = sphreaer('run', 'cheng_spillway', '--dp', '0.008', '--tf',
+                    '0.003', '--output-interval', '0.001', '-q', '-d', out,
+                    '--restart-file', old)
+    assert proc.returncode == 0, proc.stderr[-3000:]
+    res = json.loads((out/'results.json').read_text())
+    assert res['t_end'] == pytest.approx(0.003)
+    for phase in ('water', 'air'):
+        assert abs(res['budgets'][phase]['closure']) < 1e-9, phase
 
 
 def test_continue_finds_a_copied_output(cheng_run, tmp_path):
