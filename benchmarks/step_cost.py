@@ -201,7 +201,7 @@ def against(rev, n, steps, reps):
         subprocess.run(['git', '-C', ROOT, 'worktree', 'add', '--detach',
                         '-q', tree, rev], check=True)
     except subprocess.CalledProcessError:
-        os.rmdir(tree)
+        shutil.rmtree(tree, ignore_errors=True)
         raise
     try:
         cases = [('model', openmp, threads, code)

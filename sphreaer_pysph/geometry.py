@@ -672,8 +672,9 @@ class ChansonChute(SpillwayGeometry):
         self.water_x_end = self.corner_radius
         if self.weir_height <= r:
             raise ValueError('the weir (%.4f m high) must be higher than its '
-                             'rounded corner (radius %.4f m)'
-                             % (self.weir_height, r))
+                             'rounded corner (radius %.4f m): a tank deeper '
+                             'than %.3f m'
+                             % (self.weir_height, r, r + self.upstream_head))
 
         ds = self.dp/4.0
         P = []

@@ -24,7 +24,8 @@ re-exported here under the paper's names:
   ``pysph.sph.basic_equations.BodyForce``.
 
 Their tests are NumPy evaluations of these formulas
-(``tests/test_equations.py::test_continuity_viscosity_xsph_timestep``).
+(``tests/test_equations.py::test_continuity_viscosity_xsph_timestep``;
+gravity's in ``test_pressure_gradient_two_phase_and_body_force``).
 
 The pressure gradient across a 1000:1.09 interface and the cohesion of the
 air are written here, and two options that the paper does not have: a

@@ -303,14 +303,14 @@ class ReaerationScheme(Scheme):
         self.background_pressure = (
             default_p_b if self.p_b is None else self.p_b
         )
-        p_air_holds = self.rho0_air*self.c_air**2
-        if self.air_phase and self.background_pressure > p_air_holds:
+        p_air_max = self.rho0_air*self.c_air**2
+        if self.air_phase and self.background_pressure > p_air_max:
             raise InputError(
                 '%s = %g Pa is above rho0_air c_air^2 = %g Pa, which the '
                 'air cannot hold (docs/theory.md, reading 3: it blew up in '
                 'a few steps); lower p_b or raise c0_air'
                 % (option_name('p_b'), self.background_pressure,
-                   p_air_holds))
+                   p_air_max))
         self.schmidt_K = self.sigma_t if self.sigma_K is None \
             else self.sigma_K
         # Needs the time step: checked here, after the constants. The

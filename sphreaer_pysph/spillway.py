@@ -559,8 +559,9 @@ class SpillwayScene(Search2D, Application):
             # the wall's layers, the buffers' lengths and the probes'
             # reach are the support of the paper's kernel (Section 2)
             raise InputError('--kernel %s: the spillway scenes use the '
-                             'paper\'s %s kernel (Section 2), for whose support '
-                             'their walls, buffers and probes are sized'
+                             'paper\'s %s kernel (Section 2), for whose '
+                             'support their walls, buffers and probes are '
+                             'sized'
                              % (o.kernel, default))
         if o.restart_file is not None or o.continue_run:
             from .scheme import _mpi_ranks

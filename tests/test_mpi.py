@@ -433,7 +433,8 @@ def test_cheng_scene_on_two_ranks(tmp_path, walls, extra):
     # missing halo) is at least 1e-4 (module docstring).
     phases = {'water': ('water', 'inlet', 'outlet'),
               'air': ('air', 'air_inlet', 'air_outlet')}
-    # (The air carries no DO: its content is compared only for the water.
+    # (The air's arrays carry no C: their DO content is asserted to be 0
+    # in both runs, the water's compared.
     # The outlet's v = 0 was asserted here until stop 47, but the outlets
     # set it themselves, inflow.FlowBoundaries._follow: it could not fail.)
     for phase, names in phases.items():

@@ -99,7 +99,8 @@ def test_do_content_per_mass_bounded_on_a_moving_flow(tmp_path):
     """Without the source, on the moving dam break from a random C in
     [1, 9] mg/L (2,000 steps): with the model's diffusion (reading 10's
     turbulent diffusivity) the DO per unit mass stays within its initial
-    range (it only mixes). Eq. (16)'s exchange part alone
+    range (it only mixes: measured, the range 1.06-8.93 shrank to
+    3.30-6.94 mg/L). Eq. (16)'s exchange part alone
     (``--no-turbulent-diffusion --D-mol 0``) is not bounded
     (docs/theory.md reading 8: on a straining flow it is a diffusion of
     negative sign): it leaves the range, by 1.0 % of it here (measured in

@@ -511,6 +511,17 @@ def test_report_of_a_blown_up_run_says_so(cheng_run, tmp_path):
         "'water')" in proc.stdout
 
 
+def _restart_cheng(restart_file, out, tf):
+    """The Cheng scene at cheng_run's options, restarted from
+    ``restart_file`` into the folder ``out`` and run to ``tf``: its
+    results.json."""
+    proc = sphreaer('run', 'cheng_spillway', '--dp', '0.008', '--tf', tf,
+                    '--output-interval', '0.001', '-q', '-d', out,
+                    '--restart-file', restart_file)
+    assert proc.returncode == 0, proc.stderr[-3000:]
+    return json.loads((out/'results.json').read_text())
+
+
 def test_restart_continues_the_budgets(cheng_run, tmp_path):
     """A run restarted from one of its output files (here into another
     folder) reports what the uninterrupted run reports: the same state and
@@ -520,11 +531,7 @@ def test_restart_continues_the_budgets(cheng_run, tmp_path):
     at = [f for f in get_files(str(cheng_run)) if
           abs(load(f)['solver_data']['t'] - 0.004) < 1e-9][0]
     out = tmp_path/'resumed'
-    proc = sphreaer('run', 'cheng_spillway', '--dp', '0.008', '--tf',
-                    '0.006', '--output-interval', '0.001', '-q', '-d', out,
-                    '--restart-file', at)
-    assert proc.returncode == 0, proc.stderr[-3000:]
-    resumed = json.loads((out/'results.json').read_text())
+    resumed = _restart_cheng(at, out, 0.006)
     for key in ('steps', 'budgets', 'points', 'discharge',
                 'particles_final', 't_end'):
         assert resumed[key] == straight[key], key
@@ -641,16 +648,13 @@ def test_output_files_hold_the_rates_a_restart_needs(cheng_run, tmp_path):
             group['au'].attrs['stored'] = False      # as written before
     assert not app.scheme.stores_rates(
         list(load_file(str(old))['arrays'].values()))
-    # ... and a run restarts from it, re-evaluating the rates (stop 47,
-    # from a review: this branch had no run): to the end, budgets closed
+    # ... and a run restarts from it, on the branch that does not step on
+    # stored rates (stop 47, from a review: it had no run), to its end
+    # with the budgets closed (that it re-evaluates them is PySPH's start
+    # of a run, not asserted here)
     (tmp_path/'flow_budget.json').write_bytes(
         (cheng_run/'flow_budget.json').read_bytes())
-    out = tmp_path/'from_old'
-    proc = sphreaer('run', 'cheng_spillway', '--dp', '0.008', '--tf',
-                    '0.003', '--output-interval', '0.001', '-q', '-d', out,
-                    '--restart-file', old)
-    assert proc.returncode == 0, proc.stderr[-3000:]
-    res = json.loads((out/'results.json').read_text())
+    res = _restart_cheng(old, tmp_path/'from_old', 0.003)
     assert res['t_end'] == pytest.approx(0.003)
     for phase in ('water', 'air'):
         assert abs(res['budgets'][phase]['closure']) < 1e-9, phase

@@ -798,6 +798,7 @@ def test_convergence_line_of_the_committed_records(tmp_path, monkeypatch):
         assert line is None
     else:
         assert line.startswith('Convergence (dp0.004, dp0.006, dp0.008')
+        assert all('point %d ' % k in line for k in range(2, 8)), line
     # the branch the record will take, until then on a stand-in (stop 47,
     # from a review): dp0.006's record as dp0.004's, its DO moved down by
     # 0.1 mg/L, so that every point changes by more than the spread
@@ -817,4 +818,3 @@ def test_convergence_line_of_the_committed_records(tmp_path, monkeypatch):
     assert line.startswith('Convergence (dp0.004, dp0.006, dp0.008'), line
     for k in range(2, 8):
         assert 'point %d -0.10' % k in line, line
-        assert all('point %d ' % k in line for k in range(2, 8)), line
