@@ -949,7 +949,10 @@ def test_warm_start_layer_carries_q(film, alpha, reading):
     assert np.allclose(speed[moving], q/depth)
     # flux per unit width through the slab: sum m u/(rho0 (x2 - x1))
     flux = np.sum(water.m[on]*water.u[on])/(1000.0*(x2 - x1))
-    # 10 %: the lattice rounds the depth (measured -2.3 %, -0.05 %, -3.2 %)
+    # 10 %: the lattice rounds the depth, by up to dp/2 (measured in stop
+    # 47: skimming, viscous at 0.1 and at 0.03 -1.5, -1.0, -0.7 % at the
+    # hc reading, -3.8, -0.6, -3.6 % at the printed one, whose skimming
+    # layer is 1.6 dp deep: dp/2 of it would be 31 %)
     assert flux == pytest.approx(q, rel=0.1)
 
 
