@@ -112,6 +112,12 @@ def test_tables_are_written(tmp_path):
     # the baseline against itself, and its wall time per second of flow
     assert '| 1.00 |' in b[4]
     assert '%.2f' % (rec['wall_time']/rec['t_end']/3600) in b[4]
+    # another case against it: per second of flow, not per run (stop 47)
+    slower = dict(rows[0], name='slower', wall_time=3*rec['wall_time'],
+                  t_end=1.5*rec['t_end'])
+    accuracy_cost.write_cost_table(rows + [slower], str(tmp_path/'e.md'),
+                                   problem)
+    assert '| 2.00 |' in (tmp_path/'e.md').read_text().splitlines()[-1]
 
 
 def test_a_report_of_an_interrupted_run_is_not_a_row(tmp_path):
