@@ -64,6 +64,14 @@ def test_viscosity_groups_are_the_schemes_with_alpha_air(dest):
     from pysph.tools.sph_evaluator import SPHEvaluator
     from sphreaer_pysph import ReaerationScheme
     arrays = _scene(1.0)
+    # a side wall beside the water and the air, so that the air too has
+    # wall neighbours (stop 47: without it the air's walls' term was
+    # 0 = 5 x 0)
+    x, y = lattice(0.2, 0.23, -0.03, 0.06, 0.01)
+    arrays['wall'].add_particles(x=x, y=y, m=np.full(x.size, 0.1),
+                                 rho=np.full(x.size, 1000.0),
+                                 h=np.full(x.size, 0.01225),
+                                 p=np.full(x.size, 3500.0))
     for pa in arrays.values():
         pa.v[:] = np.random.default_rng(5).standard_normal(pa.v.size)
     params = dict(PARAMS, alpha_air=0.5)
@@ -89,8 +97,7 @@ def test_viscosity_groups_are_the_schemes_with_alpha_air(dest):
     for g, factor in ((other, 3.0), ('walls', own), (dest, own)):
         for k in (0, 1):
             a, b = parts[('viscosity', g)][k], plain[('viscosity', g)][k]
-            # (the air lies out of the walls' reach in this scene)
-            assert np.abs(b).max() > 0 or (dest, g) == ('air', 'walls'), g
+            assert np.abs(b).max() > 0, g
             assert np.allclose(a, factor*b, rtol=1e-10,
                                atol=1e-10*abs(a).max()), g
 
