@@ -129,6 +129,43 @@ class Cohesion(Equation):
         d_aw[d_idx] += tmp*DWIJ[2]
 
 
+class CohesionSymmetric(Equation):
+    r"""**Cohesive force on the air in the symmetric form** (Nugent &
+    Posch 2000); not the paper's (an option, ``cohesion_form
+    'symmetric'``)
+
+    .. math::
+
+        \mathbf{f}_{c,i} = 2\alpha_c \sum_{j \in \mathrm{air}} m_j
+        \nabla_i W_{ij}
+
+    the symmetric SPH gradient :math:`-\sum_j m_j (p_{c,i}/\rho_i^2 +
+    p_{c,j}/\rho_j^2)\nabla_i W_{ij}` of the cohesive pressure
+    :math:`p_c = -\alpha_c\rho^2`. A pair's forces are then equal and
+    opposite, so the air's momentum is kept; :class:`Cohesion`'s
+    :math:`\rho_i/\rho_j` differs from 1 by the air's density spread and
+    its pair forces by twice that (docs/theory.md, reading 2). Equal to
+    :class:`Cohesion` where the neighbours' densities are equal. Use it
+    with the air as the only source.
+    """
+
+    def __init__(self, dest, sources, alpha_c=0.0):
+        r"""
+        Parameters
+        ----------
+        alpha_c : float
+            cohesion coefficient (Pa m^6/kg^2)
+        """
+        self.alpha_c = alpha_c
+        super(CohesionSymmetric, self).__init__(dest, sources)
+
+    def loop(self, d_idx, s_idx, d_au, d_av, d_aw, s_m, DWIJ):
+        tmp = 2.0*self.alpha_c*s_m[s_idx]
+        d_au[d_idx] += tmp*DWIJ[0]
+        d_av[d_idx] += tmp*DWIJ[1]
+        d_aw[d_idx] += tmp*DWIJ[2]
+
+
 class DensityDiffusion(Equation):
     r"""**Density diffusion** (delta-SPH) of Molteni & Colagrossi (2009),
     with the hydrostatic correction of Fourtakas et al. (2019); not in

@@ -8,7 +8,8 @@ from .errors import InputError
 from .eos import TaitEOSBackground
 from .inflow import BufferStep
 from .integrator import FluidDOStep, FluidStep, FrozenDOStep, VerletIntegrator
-from .momentum import (BodyForce, Cohesion, ContinuityEquation,
+from .momentum import (BodyForce, Cohesion, CohesionSymmetric,
+                       ContinuityEquation,
                        DensityDiffusion, FickianShifting,
                        MonaghanArtificialViscosity,
                        PressureGradientSinglePhase,
@@ -22,6 +23,9 @@ WATER_CONTINUITY = ('all', 'water-walls')
 WALL_PRESSURES = ('dynamic', 'fluid')
 PRESSURE_FORMS = {'two-phase': PressureGradientTwoPhase,
                   'single-phase': PressureGradientSinglePhase}
+#: the cohesion of eq. (12): the paper's m_j/rho_j form, or the symmetric
+#: one that keeps the air's momentum (docs/theory.md, reading 2)
+COHESION_FORMS = {'paper': Cohesion, 'symmetric': CohesionSymmetric}
 
 HYDRO_PROPS = ['x', 'y', 'z', 'u', 'v', 'w', 'm', 'h', 'rho', 'p', 'cs',
                'au', 'av', 'aw', 'arho', 'ax', 'ay', 'az', 'u0', 'v0', 'w0',
@@ -55,11 +59,12 @@ RESTART_PROPS = ['u0', 'v0', 'rho0', 'verlet_step', 'au', 'av', 'ax', 'ay',
 #: with dashes (``xsph_eps``: ``--xsph-eps``; ``cfl`` is PySPH's own
 #: ``--cfl``).
 OPTION_NAMES = ('alpha', 'alpha_air', 'beta', 'xsph_eps', 'c0_water',
-                'c0_air', 'p_b', 'alpha_c', 'pressure_form',
-                'water_continuity', 'wall_pressure', 'wall_relaxation',
-                'density_diffusion', 'air_shifting', 'air_phase', 'oxygen',
-                'hydrodynamics', 'turbulent_diffusion', 'D_mol', 'Cs',
-                'theta', 'sigma_K', 'tracer_thetas')
+                'c0_air', 'p_b', 'alpha_c', 'cohesion_form',
+                'pressure_form', 'water_continuity', 'wall_pressure',
+                'wall_relaxation', 'density_diffusion', 'air_shifting',
+                'air_phase', 'oxygen', 'hydrodynamics',
+                'turbulent_diffusion', 'D_mol', 'Cs', 'theta', 'sigma_K',
+                'tracer_thetas')
 
 
 def option_name(name):
@@ -123,8 +128,8 @@ class ReaerationScheme(Scheme):
                  air_buffers=(), hdx=1.225,
                  rho0_water=1000.0, rho0_air=1.09, c0_water=35.0,
                  c0_air=None, gamma_water=7.0, gamma_air=1.4, p_b=None,
-                 alpha_c=None, alpha=0.1, alpha_air=None, beta=0.0,
-                 xsph_eps=0.3,
+                 alpha_c=None, cohesion_form='paper', alpha=0.1,
+                 alpha_air=None, beta=0.0, xsph_eps=0.3,
                  gx=0.0, gy=-9.8, gz=0.0, pressure_form='two-phase',
                  water_continuity='all', wall_pressure='dynamic',
                  wall_relaxation=None, density_diffusion=None,
@@ -166,6 +171,10 @@ class ReaerationScheme(Scheme):
         alpha_c : float or None
             cohesion coefficient of eq. (10)/(12); None: alpha_c rho0_air^2
             = p_b / 2
+        cohesion_form : str
+            'paper' (eq. 12's m_j/rho_j form, :class:`momentum.Cohesion`)
+            or 'symmetric' (:class:`momentum.CohesionSymmetric`, which
+            keeps the air's momentum; not the paper's)
         alpha, beta : float
             artificial viscosity of eq. (7)
         alpha_air : float or None
@@ -245,6 +254,7 @@ class ReaerationScheme(Scheme):
         self.gamma_air = gamma_air
         self.p_b = p_b
         self.alpha_c = alpha_c
+        self.cohesion_form = cohesion_form
         self.alpha = alpha
         self.alpha_air = alpha_air
         self.beta = beta
@@ -382,6 +392,10 @@ class ReaerationScheme(Scheme):
                                  'fluid have none'
                                  % (option_name('wall_relaxation'),
                                     option_name('wall_pressure')))
+        if self.cohesion_form not in COHESION_FORMS:
+            raise InputError('%s must be one of %s, got %r' % (
+                option_name('cohesion_form'), sorted(COHESION_FORMS),
+                self.cohesion_form))
         if self.pressure_form not in PRESSURE_FORMS:
             raise InputError('%s must be one of %s, got %r' % (
                 option_name('pressure_form'), sorted(PRESSURE_FORMS),
@@ -447,6 +461,12 @@ class ReaerationScheme(Scheme):
         group.add_argument('--alpha-c', dest='alpha_c', type=float,
                            default=None,
                            help='Cohesion coefficient of the air, eq. (12).')
+        group.add_argument('--cohesion-form', dest='cohesion_form',
+                           choices=sorted(COHESION_FORMS), default=None,
+                           help="The air's cohesion: 'paper' (eq. 12's "
+                           "m_j/rho_j form) or 'symmetric' (Nugent & Posch's "
+                           "2 alpha_c sum m_j grad W, which keeps the air's "
+                           "momentum; not in the paper). Default: paper.")
         group.add_argument('--pressure-form', dest='pressure_form',
                            choices=sorted(PRESSURE_FORMS), default=None,
                            help='Pressure gradient across the interface.')
@@ -640,8 +660,9 @@ class ReaerationScheme(Scheme):
                         delta=self.density_diffusion, c0=c0, rho0=rho0,
                         gx=self.gx, gy=self.gy, gz=self.gz))
                 if name == self.air and self.cohesion > 0:
-                    pairwise.append(Cohesion(dest=name, sources=same_phase,
-                                             alpha_c=self.cohesion))
+                    pairwise.append(COHESION_FORMS[self.cohesion_form](
+                        dest=name, sources=same_phase,
+                        alpha_c=self.cohesion))
                 pairwise.append(XSPHCorrection(dest=name, sources=same_phase,
                                                eps=self.xsph_eps))
                 if name == self.air and self.air_shifting:

@@ -945,7 +945,8 @@ class SpillwayScene(Search2D, Application):
         s = self.scheme
         names = ['dp', 'hdx', 'rho0_water', 'rho0_air', 'gamma_water',
                  'gamma_air', 'c0_water', 'c_air', 'B', 'B_air',
-                 'background_pressure', 'cohesion', 'alpha', 'alpha_air',
+                 'background_pressure', 'cohesion', 'cohesion_form',
+                 'alpha', 'alpha_air',
                  'beta', 'xsph_eps', 'pressure_form', 'water_continuity',
                  'wall_pressure', 'wall_relaxation', 'density_diffusion',
                  'air_shifting', 'air_phase', 'oxygen',

@@ -28,7 +28,8 @@ from sphreaer_pysph.boundaries import (
 )
 from sphreaer_pysph.eos import TaitEOSBackground, reference_sound_speed
 from sphreaer_pysph.momentum import (
-    BodyForce, Cohesion, ContinuityEquation, DensityDiffusion,
+    BodyForce, Cohesion, CohesionSymmetric, ContinuityEquation,
+    DensityDiffusion,
     FickianShifting, MonaghanArtificialViscosity, PressureGradientSinglePhase,
     PressureGradientTwoPhase, ShiftedContinuity, XSPHCorrection,
 )
@@ -286,6 +287,13 @@ def ref_cohesion(state, dest, sources, alpha_c):
     P = pairs(state, dest, sources)
     s = P['s']
     f = 2.0*alpha_c*state[dest]['rho'][:, None]*s['m']/s['rho']
+    return np.sum(f*P['gx'], axis=1), np.sum(f*P['gy'], axis=1)
+
+
+def ref_cohesion_symmetric(state, dest, sources, alpha_c):
+    """2 alpha_c sum_j m_j grad_i W_ij (Nugent & Posch)."""
+    P = pairs(state, dest, sources)
+    f = 2.0*alpha_c*P['s']['m']
     return np.sum(f*P['gx'], axis=1), np.sum(f*P['gy'], axis=1)
 
 
@@ -768,6 +776,22 @@ def test_cohesion(state):
     assert np.all(fy[y > (NY_WATER + NY_AIR - 1)*DP] < 0.0)
 
 
+def test_cohesion_symmetric(state):
+    """The symmetric form (``cohesion_form='symmetric'``, not the
+    paper's) against NumPy; it differs from the paper's form by the
+    density ratios rho_i/rho_j (the state's air densities spread)."""
+    alpha_c = 0.5*P_B/RHO_A**2
+    arrays = make_arrays(state)
+    evaluate(arrays, [CohesionSymmetric(dest='air', sources=['air'],
+                                        alpha_c=alpha_c)])
+    fx, fy = ref_cohesion_symmetric(state, 'air', ['air'], alpha_c)
+    assert_close(get(arrays['air'], 'au'), fx, 'air au (symmetric)')
+    assert_close(get(arrays['air'], 'av'), fy, 'air av (symmetric)')
+    px, py = ref_cohesion(state, 'air', ['air'], alpha_c)
+    assert np.abs(py - fy).max() > 1e-6*np.abs(fy).max()
+    assert np.abs(py - fy).max() < 0.2*np.abs(fy).max()
+
+
 def test_density_diffusion(state):
     """DensityDiffusion (not in the paper) adds to arho, within a phase."""
     g = (0.3, -9.8)
@@ -1201,17 +1225,21 @@ def test_whole_scheme_with_walls_from_the_fluid(state):
     assert 'wall' not in scheme.solver.integrator.steppers
 
 
-@pytest.mark.parametrize('alpha_air', [None, 0.5])
-def test_momentum_conserved_between_the_phases(state, alpha_air):
-    """Without walls and without the cohesion (which pulls the air on the
-    air only, and is exactly antisymmetric only between equal densities),
-    the internal forces of the water and the air sum to zero: sum m a = M g
-    to round-off, with one alpha for both phases and with the air's own
+@pytest.mark.parametrize('alpha_air, cohesion', [
+    (None, None), (0.5, None), (None, 'symmetric'), (None, 'paper')])
+def test_momentum_conserved_between_the_phases(state, alpha_air, cohesion):
+    """Without walls and without the paper's cohesion (which pulls the air
+    on the air only, and is exactly antisymmetric only between equal
+    densities), or with the symmetric cohesion (stop 47), the internal
+    forces of the water and the air sum to zero: sum m a = M g to
+    round-off, with one alpha for both phases and with the air's own
     (`--alpha-air`: a water-air pair is then damped with the mean of the
     two alphas from both sides; with each side's own the sum is off by the
     difference)."""
     scheme = ReaerationScheme(water='water', air='air', solids=[], dim=2,
-                              dp=DP, alpha_c=0.0, alpha_air=alpha_air)
+                              dp=DP, alpha_air=alpha_air,
+                              **(dict(alpha_c=0.0) if cohesion is None else
+                                 dict(cohesion_form=cohesion)))
     arrays = _scheme_arrays(state, scheme)
     evaluate(arrays, scheme.get_equations())
     force = np.zeros(2)
@@ -1222,7 +1250,12 @@ def test_momentum_conserved_between_the_phases(state, alpha_air):
         force += [np.sum(m*au), np.sum(m*av)]
         scale += np.sum(m*np.hypot(au, av))
     assert scale > 0.0
-    assert np.all(np.abs(force) <= 1e-12*scale), force/scale
+    if cohesion == 'paper':
+        # the paper's form does not keep it (the check can tell: measured
+        # 3.5e-4 of sum m |a| on this state)
+        assert np.abs(force).max() > 1e-9*scale, force/scale
+    else:
+        assert np.all(np.abs(force) <= 1e-12*scale), force/scale
 
 
 def test_frozen_scheme_does_not_accumulate_aC(state):

@@ -132,6 +132,7 @@ def test_paper_sound_speeds():
     (dict(D_mol=-1.0), 'D_mol'), (dict(Cs=-1.0), 'Cs'),
     (dict(water_continuity='x'), 'water_continuity'),
     (dict(wall_pressure='x'), 'wall_pressure'),
+    (dict(cohesion_form='x'), r'cohesion_form \(--cohesion-form\)'),
 ])
 def test_bad_parameters_rejected(kw, word):
     params = dict(water='water', air='air', solids=['wall'], dim=2, dp=0.01)
@@ -171,6 +172,24 @@ def _equation(scheme, cls, dest):
             if type(eq).__name__ == cls and eq.dest == dest:
                 return eq
     raise LookupError(cls)
+
+
+def test_cohesion_form_picks_the_class():
+    """'paper' (the default) builds eq. (12)'s Cohesion on the air,
+    'symmetric' CohesionSymmetric in its place, with the same coefficient
+    and sources; neither acts on the water."""
+    names = {}
+    for form in (None, 'paper', 'symmetric'):
+        kw = {} if form is None else dict(cohesion_form=form)
+        s = make_scheme(**kw)
+        found = [eq for g in s.get_equations() for eq in g.equations
+                 if type(eq).__name__.startswith('Cohesion')]
+        assert [eq.dest for eq in found] == ['air']
+        assert found[0].alpha_c == s.cohesion > 0
+        assert found[0].sources == ['air']
+        names[form] = type(found[0]).__name__
+    assert names == {None: 'Cohesion', 'paper': 'Cohesion',
+                     'symmetric': 'CohesionSymmetric'}
 
 
 def test_water_continuity_sources():
