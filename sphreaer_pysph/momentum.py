@@ -129,7 +129,7 @@ class Cohesion(Equation):
         d_aw[d_idx] += tmp*DWIJ[2]
 
 
-class CohesionSymmetric(Equation):
+class CohesionSymmetric(Cohesion):
     r"""**Cohesive force on the air in the symmetric form** (Nugent &
     Posch 2000); not the paper's (an option, ``cohesion_form
     'symmetric'``)
@@ -146,18 +146,9 @@ class CohesionSymmetric(Equation):
     :math:`\rho_i/\rho_j` differs from 1 by the air's density spread and
     its pair forces by twice that (docs/theory.md, reading 2). Equal to
     :class:`Cohesion` where the neighbours' densities are equal. Use it
-    with the air as the only source.
+    with the air as the only source; its parameter is
+    :class:`Cohesion`'s.
     """
-
-    def __init__(self, dest, sources, alpha_c=0.0):
-        r"""
-        Parameters
-        ----------
-        alpha_c : float
-            cohesion coefficient (Pa m^6/kg^2)
-        """
-        self.alpha_c = alpha_c
-        super(CohesionSymmetric, self).__init__(dest, sources)
 
     def loop(self, d_idx, s_idx, d_au, d_av, d_aw, s_m, DWIJ):
         tmp = 2.0*self.alpha_c*s_m[s_idx]
