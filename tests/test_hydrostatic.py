@@ -80,6 +80,20 @@ def test_tank_with_density_diffusion(tmp_path):
     assert_at_rest(app, files, water_max=0.06)
 
 
+@pytest.mark.xfail(strict=True, reason='measured in stop 47: water 0.047 '
+                   'm/s, air 1.59 m/s (start-up) but 0.72 m/s over the '
+                   'second half (bound 0.5; the paper\'s form 0.35), the '
+                   'surface within 0.15 dp')
+def test_tank_with_symmetric_cohesion(tmp_path):
+    """``--cohesion-form symmetric`` (docs/theory.md reading 2) holds the
+    tank within the bounds of the paper's tank above (set before it was
+    run, stop 47). It does not: its air keeps moving at twice the paper's
+    form's speed over the second half (the reason above)."""
+    app, files = run_tank(tmp_path, '--tf-tank', '0.5',
+                          '--cohesion-form', 'symmetric')
+    assert_at_rest(app, files, water_max=0.06)
+
+
 def test_single_phase_form_fails_the_tank(tmp_path):
     """The printed form p_i/rho_i^2 + p_j/rho_j^2 does not hold the
     interface: it blows up (caught by the guard) or moves the particles far
