@@ -147,7 +147,9 @@ class CohesionSymmetric(Cohesion):
     its pair forces by twice that (docs/theory.md, reading 2). Equal to
     :class:`Cohesion` where the neighbours' densities are equal. Use it
     with the air as the only source; its parameter is
-    :class:`Cohesion`'s.
+    :class:`Cohesion`'s. It holds a still two-phase tank less well than
+    :class:`Cohesion` (its air at twice the speed, docs/theory.md reading
+    2).
     """
 
     def loop(self, d_idx, s_idx, d_au, d_av, d_aw, s_m, DWIJ):
